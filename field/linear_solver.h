@@ -1,0 +1,46 @@
+#pragma once
+/// The interface every linear solver of the field problem implements: CHOLMOD (direct,
+/// field/cholmod_solver.h) and hypre PFMG-preconditioned CG (field/pfmg_solver.h).
+///
+/// Vectors are full-grid: one entry per cell of the FaceSystem, in its linear cell order.
+/// Inactive cells (inside insulators) are not unknowns; solvers return 0 V there and ignore
+/// their right-hand side entries.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "field/face_system.h"
+
+namespace shoal::field {
+
+/// What a solver did, for run summaries and benchmarks.
+struct SolverStats {
+  std::string name;            ///< "cholmod", "pfmg-pcg", ...
+  int setups = 0;              ///< full setups (symbolic analysis / hierarchy build)
+  int updates = 0;             ///< numeric refactorisations, up/downdates or re-setups
+  int solves = 0;              ///< right-hand sides solved
+  long iterations = 0;         ///< total iterations (iterative solvers), 0 for direct
+  double final_relative_residual = 0;  ///< ||b - A x|| / ||b|| of the last RHS
+  double setup_seconds = 0, update_seconds = 0, solve_seconds = 0;
+  double memory_bytes = 0;     ///< factor or hierarchy memory, estimated
+};
+
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  /// First setup for this grid and conductivities (analysis + factorisation, or hierarchy).
+  /// Throws NumericalError if the system is singular or not positive definite.
+  virtual void Setup(const FaceSystem& system) = 0;
+  /// The conductances changed (same grid dimensions; cells may switch active/inactive only if
+  /// the solver supports it, otherwise it re-runs Setup). `changed_cells` lists the cells whose
+  /// faces changed (a hint: solvers may do a low-rank update when it is short).
+  virtual void Update(const FaceSystem& system, const std::vector<int>& changed_cells) = 0;
+  /// Solves A X = B for all columns of B (num_cells x n_rhs). On entry X holds an initial
+  /// guess for iterative solvers (warm start; resized and zeroed if its shape is wrong).
+  /// Throws NumericalError if not converged or the result is not finite.
+  virtual void Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) = 0;
+  virtual const SolverStats& stats() const = 0;
+};
+
+}  // namespace shoal::field
