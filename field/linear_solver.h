@@ -7,6 +7,8 @@
 /// their right-hand side entries.
 
 #include <Eigen/Core>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,5 +44,10 @@ class LinearSolver {
   virtual void Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) = 0;
   virtual const SolverStats& stats() const = 0;
 };
+
+/// Makes the solver for a system (its dimensions and size decide which kind; the system is
+/// not yet set up). FieldSolver uses one; field/solver_strategy.h provides the size-based
+/// choice, MakeCholmodFactory (field/cholmod_solver.h) always CHOLMOD.
+using LinearSolverFactory = std::function<std::unique_ptr<LinearSolver>(const FaceSystem&)>;
 
 }  // namespace shoal::field

@@ -10,7 +10,7 @@ function(shoal_add_test target)
                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
 
-foreach(dir common oscillators field engine render tools)
+foreach(dir common oscillators field engine render tools batch)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

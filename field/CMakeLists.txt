@@ -1,0 +1,20 @@
+# shoal_field: the quasi-static conduction problem (grid, conductivity map, electrodes,
+# linear solvers, transfer resistances, VTK output). List sources by name.
+set(SHOAL_FIELD_SOURCES
+  grid.cc
+  shape.cc
+  electrode.cc
+  conductivity_map.cc
+  cholmod_solver.cc
+  pfmg_solver.cc
+  solver_strategy.cc
+  field_solver.cc
+  vti_writer.cc
+  internal/lattice_green.cc
+)
+add_library(shoal_field ${SHOAL_FIELD_SOURCES})
+target_include_directories(shoal_field PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shoal_field
+  PUBLIC shoal_common Eigen3::Eigen
+  PRIVATE SuiteSparse::CHOLMOD OpenMP::OpenMP_CXX fmt::fmt
+  PRIVATE HYPRE::HYPRE MPI::MPI_CXX)

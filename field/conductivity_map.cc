@@ -1,0 +1,532 @@
+#include "field/conductivity_map.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <fmt/format.h>
+
+namespace shoal::field {
+
+void RasterOptions::Validate() const {
+  if (subsamples < 2 || subsamples > 16) {
+    throw InputError(fmt::format("raster.subsamples = {}; must be in [2, 16]", subsamples));
+  }
+  if (!(max_conductivity_contrast >= 10 && max_conductivity_contrast <= 1e8)) {
+    throw InputError(fmt::format("raster.max_conductivity_contrast = {}; must be in [10, 1e8]",
+                                 max_conductivity_contrast));
+  }
+  if (ground_point_W && !ground_point_W->allFinite()) {
+    throw InputError("raster.ground_point must be finite");
+  }
+}
+
+namespace {
+
+// A shape as the rasteriser sees it: conductivity after the contrast cap, insulator flag.
+struct Material {
+  const Shape* shape;
+  double sigma;  // [S/m], 0 for insulators
+  bool insulator;
+};
+
+// Where an entity (a face or a cell) lies and what to sample.
+struct EntityGeometry {
+  Eigen::Vector3d centre_W;
+  std::array<bool, 3> box_axes;   // axes spanned by the dual box / cell (extent h)
+  std::array<bool, 3> face_axes;  // axes spanned by the face (extent h); unused for cells
+};
+
+// Fractions of one sampled region.
+struct Fractions {
+  double insulator = 0;            // volume (or area) fraction inside insulators
+  std::vector<double> conductor;   // per candidate conductor
+};
+
+class Sampler {
+ public:
+  Sampler(const std::vector<Material>& materials, double h, int s)
+      : materials_(materials), h_(h), s_(s), delta_(h / s) {}
+
+  // Ramp occupancy of a point at signed distance d (continuous in d).
+  double Occupancy(double d) const { return std::clamp(0.5 - d / delta_, 0.0, 1.0); }
+
+  // Samples the region spanned by `axes` around `centre`: a regular lattice with spacing
+  // h / s. Candidates are material indices; `conductor_slots[m]` maps a candidate to its
+  // slot in Fractions::conductor (or -1 for insulators).
+  Fractions Sample(const Eigen::Vector3d& centre,
+                   const std::array<bool, 3>& axes,
+                   const std::vector<int>& candidates,
+                   bool need_conductors) const {
+    Fractions f;
+    f.conductor.assign(candidates.size(), 0.0);
+    // Quick classification with the circumradius of the region.
+    double reach2 = 0;
+    for (int a = 0; a < 3; ++a) reach2 += axes[a] ? 0.25 * h_ * h_ : 0.0;
+    const double reach = std::sqrt(reach2) + delta_;
+    std::vector<int> partial;
+    std::vector<double> full(candidates.size(), 0.0);
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      const Material& m = materials_[candidates[c]];
+      if (!m.insulator && !need_conductors) continue;
+      const double d = SignedDistance(*m.shape, centre);
+      if (d >= reach) continue;
+      if (d <= -reach) {
+        full[c] = 1.0;
+      } else {
+        partial.push_back(static_cast<int>(c));
+      }
+    }
+    // Fully covered by an insulator: nothing else matters.
+    for (size_t c = 0; c < candidates.size(); ++c) {
+      if (full[c] > 0 && materials_[candidates[c]].insulator) {
+        f.insulator = 1.0;
+        return f;
+      }
+    }
+    if (partial.empty()) {
+      // Whole region in (at most) one conductor, first in order.
+      for (size_t c = 0; c < candidates.size(); ++c) {
+        if (full[c] > 0) {
+          f.conductor[c] = 1.0;
+          break;
+        }
+      }
+      return f;
+    }
+    const int n0 = axes[0] ? s_ : 1, n1 = axes[1] ? s_ : 1, n2 = axes[2] ? s_ : 1;
+    std::vector<double> occ(candidates.size());
+    double total = 0;
+    for (int i2 = 0; i2 < n2; ++i2) {
+      for (int i1 = 0; i1 < n1; ++i1) {
+        for (int i0 = 0; i0 < n0; ++i0) {
+          const int idx[3] = {i0, i1, i2};
+          Eigen::Vector3d p = centre;
+          for (int a = 0; a < 3; ++a) {
+            if (axes[a]) p[a] += ((idx[a] + 0.5) / s_ - 0.5) * h_;
+          }
+          std::copy(full.begin(), full.end(), occ.begin());
+          for (int c : partial) occ[c] = Occupancy(SignedDistance(*materials_[candidates[c]].shape, p));
+          // Union of insulators first, then conductors in order fill what is left.
+          double ins = 0;
+          for (size_t c = 0; c < candidates.size(); ++c) {
+            if (materials_[candidates[c]].insulator) ins = std::max(ins, occ[c]);
+          }
+          double remaining = 1.0 - ins;
+          f.insulator += ins;
+          for (size_t c = 0; c < candidates.size(); ++c) {
+            if (materials_[candidates[c]].insulator || !need_conductors) continue;
+            const double take = std::min(occ[c], remaining);
+            remaining -= take;
+            f.conductor[c] += take;
+          }
+          total += 1.0;
+        }
+      }
+    }
+    f.insulator /= total;
+    for (double& v : f.conductor) v /= total;
+    return f;
+  }
+
+  // Squared axis component of the unit surface normal of `shape` at p (1/3 where the
+  // distance field has no gradient).
+  double NormalComponent2(const Shape& shape, const Eigen::Vector3d& p, int axis,
+                          bool two_d) const {
+    const double eps = 1e-3 * h_;
+    Eigen::Vector3d g;
+    for (int a = 0; a < 3; ++a) {
+      if (two_d && a == 2) {
+        g[a] = 0;
+        continue;
+      }
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e[a] = eps;
+      g[a] = (SignedDistance(shape, p + e) - SignedDistance(shape, p - e)) / (2 * eps);
+    }
+    const double n2 = g.squaredNorm();
+    if (n2 < 1e-12) return two_d ? 0.5 : 1.0 / 3.0;
+    return g[axis] * g[axis] / n2;
+  }
+
+ private:
+  const std::vector<Material>& materials_;
+  double h_;
+  int s_;
+  double delta_;
+};
+
+// Index range [lo, hi) of entities along one axis whose centres x = origin + (i + offset) h
+// lie within [low, high].
+std::pair<int, int> IndexRange(double low, double high, double origin, double h, double offset,
+                               int count) {
+  const int lo = static_cast<int>(std::floor((low - origin) / h - offset));
+  const int hi = static_cast<int>(std::ceil((high - origin) / h - offset)) + 1;
+  return {std::clamp(lo, 0, count), std::clamp(hi, 0, count)};
+}
+
+// Candidate pairs (entity index, material index) for one entity family, grouped by entity.
+struct Candidates {
+  std::vector<int> entity;                // unique entity indices, ascending
+  std::vector<std::vector<int>> materials;  // per entity, ascending material indices
+};
+
+}  // namespace
+
+ConductivityMap RasteriseConductivity(const Grid& grid,
+                                      double sigma_water,
+                                      const std::vector<Shape>& shapes,
+                                      const RasterOptions& options) {
+  options.Validate();
+  const int nx = grid.nx, ny = grid.ny, nz = grid.nz;
+  const bool two_d = grid.is_2d();
+  const double h = grid.h;
+  const int n = static_cast<int>(grid.num_cells());
+  const double thickness = two_d ? grid.sheet_depth : h;  // face conductance = sigma * this
+  const double z_mid = grid.origin_W.z() + 0.5 * grid.sheet_depth;
+
+  ConductivityMap map;
+  FaceSystem& sys = map.system;
+  sys.nx = nx;
+  sys.ny = ny;
+  sys.nz = nz;
+  sys.gx.assign(static_cast<size_t>(nx + 1) * ny * nz, 0.0);
+  sys.gy.assign(static_cast<size_t>(nx) * (ny + 1) * nz, 0.0);
+  if (!two_d) sys.gz.assign(static_cast<size_t>(nx) * ny * (nz + 1), 0.0);
+  map.cell_sigma.assign(n, sigma_water);
+  map.insulator_fraction.assign(n, 0.0f);
+  map.cell_state.assign(n, CellState::kWater);
+
+  // Materials after the contrast cap (both ends: below water / cap it is an insulator).
+  std::vector<Material> materials;
+  const double cap = options.max_conductivity_contrast;
+  for (const Shape& s : shapes) {
+    Material m{&s, s.conductivity, s.conductivity == 0};
+    if (!m.insulator && s.conductivity > cap * sigma_water) {
+      m.sigma = cap * sigma_water;
+      ++map.clamped_shapes;
+    } else if (!m.insulator && s.conductivity < sigma_water / cap) {
+      m.sigma = 0;
+      m.insulator = true;
+      ++map.clamped_shapes;
+    }
+    materials.push_back(m);
+  }
+
+  // Interior faces start as plain water.
+  const int num_axes = two_d ? 2 : 3;
+  std::vector<double>* g[3] = {&sys.gx, &sys.gy, &sys.gz};
+  const int fdims[3][3] = {{nx + 1, ny, nz}, {nx, ny + 1, nz}, {nx, ny, nz + 1}};
+  for (int a = 0; a < num_axes; ++a) {
+    const int d0 = fdims[a][0], d1 = fdims[a][1], d2 = fdims[a][2];
+    for (int k = 0; k < d2; ++k)
+      for (int j = 0; j < d1; ++j)
+        for (int i = 0; i < d0; ++i) {
+          const int idx[3] = {i, j, k};
+          const bool wall = idx[a] == 0 || idx[a] == fdims[a][a] - 1;
+          (*g[a])[i + d0 * (j + d1 * k)] = wall ? 0.0 : sigma_water * thickness;
+        }
+  }
+
+  // Entity centres: faces of axis a sit at integer positions along a, cells at half.
+  auto centre_of = [&](int family, int i, int j, int k) -> Eigen::Vector3d {
+    double off[3] = {0.5, 0.5, 0.5};
+    if (family < 3) off[family] = 0.0;
+    Eigen::Vector3d p = grid.origin_W + Eigen::Vector3d((i + off[0]) * h, (j + off[1]) * h,
+                                                        (k + off[2]) * h);
+    if (two_d) p.z() = z_mid;
+    return p;
+  };
+
+  // Candidate lists per family (0..2 faces, 3 cells).
+  std::array<Candidates, 4> cand;
+  for (int family = 0; family < 4; ++family) {
+    if (family < 3 && family >= num_axes) continue;
+    const int d[3] = {family < 3 ? fdims[family][0] : nx, family < 3 ? fdims[family][1] : ny,
+                      family < 3 ? fdims[family][2] : nz};
+    std::vector<std::pair<int, int>> pairs;
+    for (size_t m = 0; m < materials.size(); ++m) {
+      auto [lo, hi] = BoundingBox_W(*materials[m].shape);
+      int r[3][2];
+      for (int a = 0; a < 3; ++a) {
+        if (two_d && a == 2) {
+          if (z_mid < lo.z() - h || z_mid > hi.z() + h) r[a][0] = r[a][1] = 0;
+          else r[a][0] = 0, r[a][1] = 1;
+          continue;
+        }
+        const double off = (family == a) ? 0.0 : 0.5;
+        auto range = IndexRange(lo[a] - h, hi[a] + h, grid.origin_W[a], h, off, d[a]);
+        r[a][0] = range.first;
+        r[a][1] = range.second;
+      }
+      for (int k = r[2][0]; k < r[2][1]; ++k)
+        for (int j = r[1][0]; j < r[1][1]; ++j)
+          for (int i = r[0][0]; i < r[0][1]; ++i)
+            pairs.emplace_back(i + d[0] * (j + d[1] * k), static_cast<int>(m));
+    }
+    std::sort(pairs.begin(), pairs.end());
+    for (auto [e, m] : pairs) {
+      if (cand[family].entity.empty() || cand[family].entity.back() != e) {
+        cand[family].entity.push_back(e);
+        cand[family].materials.emplace_back();
+      }
+      cand[family].materials.back().push_back(m);
+    }
+  }
+
+  const Sampler sampler(materials, h, options.subsamples);
+  const bool staircase = options.method == RasterMethod::kStaircase;
+
+  // Staircase: the material at a point (sharp).
+  auto sharp_sigma = [&](const Eigen::Vector3d& p, const std::vector<int>& list) {
+    double best = sigma_water;
+    for (int m : list) {
+      if (SignedDistance(*materials[m].shape, p) < 0) {
+        if (materials[m].insulator) return 0.0;
+        best = materials[m].sigma;  // last conductor in order wins; insulators win over all
+      }
+    }
+    return best;
+  };
+
+  // Cells: volume fractions (for drawing) and, in staircase mode, the sharp conductivity.
+  std::vector<double> sharp_cell(staircase ? n : 0, sigma_water);
+  {
+    const Candidates& c = cand[3];
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long e = 0; e < static_cast<long>(c.entity.size()); ++e) {
+      const int cell = c.entity[e];
+      const auto ijk = grid.CellIjk(cell);
+      const Eigen::Vector3d p = centre_of(3, ijk[0], ijk[1], ijk[2]);
+      if (staircase) {
+        const double s = sharp_sigma(p, c.materials[e]);
+        sharp_cell[cell] = s;
+        map.cell_sigma[cell] = s;
+        map.insulator_fraction[cell] = s == 0 ? 1.0f : 0.0f;
+        continue;
+      }
+      const Fractions f = sampler.Sample(p, {true, true, !two_d}, c.materials[e], true);
+      double sigma = (1.0 - f.insulator) * sigma_water;
+      for (size_t k = 0; k < f.conductor.size(); ++k) {
+        sigma += f.conductor[k] * (materials[c.materials[e][k]].sigma - sigma_water);
+      }
+      map.cell_sigma[cell] = sigma;
+      map.insulator_fraction[cell] = static_cast<float>(f.insulator);
+    }
+  }
+
+  // Faces.
+  for (int a = 0; a < num_axes; ++a) {
+    const Candidates& c = cand[a];
+    const int d0 = fdims[a][0], d1 = fdims[a][1];
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long e = 0; e < static_cast<long>(c.entity.size()); ++e) {
+      const int face = c.entity[e];
+      const int idx[3] = {face % d0, (face / d0) % d1, face / (d0 * d1)};
+      if (idx[a] == 0 || idx[a] == fdims[a][a] - 1) continue;  // wall
+      const Eigen::Vector3d p = centre_of(a, idx[0], idx[1], idx[2]);
+      const std::vector<int>& list = c.materials[e];
+      double conductance;
+      if (staircase) {
+        int lo[3] = {idx[0], idx[1], idx[2]};
+        lo[a] -= 1;
+        const double s0 = sharp_cell[grid.CellIndex(lo[0], lo[1], lo[2])];
+        const double s1 = sharp_cell[grid.CellIndex(idx[0], idx[1], idx[2])];
+        conductance = (s0 > 0 && s1 > 0) ? 2 * s0 * s1 / (s0 + s1) * thickness : 0.0;
+      } else {
+        std::array<bool, 3> face_axes = {true, true, !two_d};
+        face_axes[a] = false;
+        const Fractions fa = sampler.Sample(p, face_axes, list, false);
+        const double open = 1.0 - fa.insulator;
+        double sigma_eff = sigma_water;
+        bool any_conductor = false;
+        for (int m : list) any_conductor |= !materials[m].insulator;
+        if (any_conductor && open > 0) {
+          const Fractions fv = sampler.Sample(p, {true, true, !two_d}, list, true);
+          const double rest = 1.0 - fv.insulator;
+          double cond_total = 0;
+          int dominant = -1;
+          for (size_t k = 0; k < fv.conductor.size(); ++k) {
+            cond_total += fv.conductor[k];
+            if (fv.conductor[k] > 0 && (dominant < 0 || fv.conductor[k] > fv.conductor[dominant])) {
+              dominant = static_cast<int>(k);
+            }
+          }
+          if (dominant >= 0 && rest > 1e-12) {
+            double arith = 0, inv_harm = 0;
+            const double fw = std::max(0.0, rest - cond_total) / rest;
+            arith += fw * sigma_water;
+            inv_harm += fw / sigma_water;
+            for (size_t k = 0; k < fv.conductor.size(); ++k) {
+              const double f = fv.conductor[k] / rest;
+              const double s = materials[list[k]].sigma;
+              arith += f * s;
+              inv_harm += f / s;
+            }
+            const double harm = 1.0 / inv_harm;
+            const double n2 = sampler.NormalComponent2(*materials[list[dominant]].shape, p, a, two_d);
+            // Kottke-Farjadpour-Johnson: harmonic across the interface, arithmetic along it.
+            sigma_eff = n2 * harm + (1.0 - n2) * arith;
+          }
+        }
+        conductance = sigma_eff * open * thickness;
+      }
+      (*g[a])[face] = conductance;
+    }
+  }
+
+  // Active cells: those with an open face (a cell with every face closed carries nothing).
+  sys.active.assign(n, 0);
+  auto face_of = [&](int a, int i, int j, int k) -> double& {
+    if (a == 0) return sys.gx[sys.XFace(i, j, k)];
+    if (a == 1) return sys.gy[sys.YFace(i, j, k)];
+    return sys.gz[sys.ZFace(i, j, k)];
+  };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int c = grid.CellIndex(i, j, k);
+        bool open = false;
+        for (int a = 0; a < num_axes && !open; ++a) {
+          int hi[3] = {i, j, k};
+          hi[a] += 1;
+          open = face_of(a, i, j, k) > 0 || face_of(a, hi[0], hi[1], hi[2]) > 0;
+        }
+        sys.active[c] = open ? 1 : 0;
+        if (!open) map.cell_state[c] = CellState::kInsulator;
+      }
+
+  // Connected components of active cells through open faces (deterministic BFS).
+  std::vector<int> label(n, -1);
+  std::vector<int> sizes;
+  std::vector<int> first_cell;
+  std::vector<int> queue;
+  for (int start = 0; start < n; ++start) {
+    if (!sys.active[start] || label[start] >= 0) continue;
+    const int id = static_cast<int>(sizes.size());
+    sizes.push_back(0);
+    first_cell.push_back(start);
+    queue.assign(1, start);
+    label[start] = id;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const int c = queue[q];
+      ++sizes[id];
+      const auto ijk = grid.CellIjk(c);
+      for (int a = 0; a < num_axes; ++a) {
+        for (int side = 0; side < 2; ++side) {
+          int nb[3] = {ijk[0], ijk[1], ijk[2]};
+          nb[a] += side == 0 ? -1 : 1;
+          if (nb[a] < 0 || nb[a] >= (a == 0 ? nx : a == 1 ? ny : nz)) continue;
+          int f[3] = {ijk[0], ijk[1], ijk[2]};
+          if (side == 1) f[a] += 1;
+          if (!(face_of(a, f[0], f[1], f[2]) > 0)) continue;
+          const int nc = grid.CellIndex(nb[0], nb[1], nb[2]);
+          if (!sys.active[nc] || label[nc] >= 0) continue;
+          label[nc] = id;
+          queue.push_back(nc);
+        }
+      }
+    }
+  }
+  if (sizes.empty()) {
+    throw NumericalError("the conductivity map has no water cell: the obstacles fill the tank");
+  }
+
+  // Ground: the given point's cell, or the lowest cell of the largest component.
+  int ground_component;
+  if (options.ground_point_W) {
+    const Eigen::Vector3d p = *options.ground_point_W;
+    if (!grid.Contains_W(p)) {
+      throw InputError(fmt::format("raster.ground_point ({:.4g}, {:.4g}, {:.4g}) m is outside the"
+                                   " tank", p.x(), p.y(), p.z()));
+    }
+    const Eigen::Vector3d local = (p - grid.origin_W) / h;
+    const int i = std::clamp(static_cast<int>(std::floor(local.x())), 0, nx - 1);
+    const int j = std::clamp(static_cast<int>(std::floor(local.y())), 0, ny - 1);
+    const int k = two_d ? 0 : std::clamp(static_cast<int>(std::floor(local.z())), 0, nz - 1);
+    const int c = grid.CellIndex(i, j, k);
+    if (!sys.active[c]) {
+      throw InputError(fmt::format("raster.ground_point ({:.4g}, {:.4g}, {:.4g}) m lies inside an"
+                                   " insulator; it must be in water", p.x(), p.y(), p.z()));
+    }
+    sys.ground_cell = c;
+    ground_component = label[c];
+  } else {
+    ground_component = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+    sys.ground_cell = first_cell[ground_component];
+  }
+  sys.ground_conductance = sigma_water * thickness;
+
+  // Sealed pockets: every other component is dropped.
+  map.sealed_pockets = static_cast<int>(sizes.size()) - 1;
+  if (map.sealed_pockets > 0) {
+    for (int c = 0; c < n; ++c) {
+      if (sys.active[c] && label[c] != ground_component) {
+        sys.active[c] = 0;
+        map.cell_state[c] = CellState::kSealedPocket;
+      }
+    }
+  }
+  // Faces next to dropped cells carry nothing.
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int c = grid.CellIndex(i, j, k);
+        if (sys.active[c]) continue;
+        for (int a = 0; a < num_axes; ++a) {
+          int hi[3] = {i, j, k};
+          hi[a] += 1;
+          face_of(a, i, j, k) = 0;
+          face_of(a, hi[0], hi[1], hi[2]) = 0;
+        }
+      }
+  return map;
+}
+
+std::vector<int> ChangedCells(const FaceSystem& before, const FaceSystem& after) {
+  SHOAL_CHECK(before.nx == after.nx && before.ny == after.ny && before.nz == after.nz)
+      << "ChangedCells needs systems of the same grid";
+  std::vector<int> cells;
+  const int nx = after.nx, ny = after.ny, nz = after.nz;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        const int f = after.XFace(i, j, k);
+        if (before.gx[f] == after.gx[f]) continue;
+        if (i > 0) cells.push_back(after.CellIndex(i - 1, j, k));
+        if (i < nx) cells.push_back(after.CellIndex(i, j, k));
+      }
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const int f = after.YFace(i, j, k);
+        if (before.gy[f] == after.gy[f]) continue;
+        if (j > 0) cells.push_back(after.CellIndex(i, j - 1, k));
+        if (j < ny) cells.push_back(after.CellIndex(i, j, k));
+      }
+  if (!after.gz.empty()) {
+    for (int k = 0; k <= nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const int f = after.ZFace(i, j, k);
+          if (before.gz[f] == after.gz[f]) continue;
+          if (k > 0) cells.push_back(after.CellIndex(i, j, k - 1));
+          if (k < nz) cells.push_back(after.CellIndex(i, j, k));
+        }
+  }
+  for (int c = 0; c < after.num_cells(); ++c) {
+    if (before.active[c] != after.active[c]) cells.push_back(c);
+  }
+  if (before.ground_cell != after.ground_cell ||
+      before.ground_conductance != after.ground_conductance) {
+    cells.push_back(before.ground_cell);
+    cells.push_back(after.ground_cell);
+  }
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
+}  // namespace shoal::field

@@ -1,0 +1,359 @@
+#include "field/field_solver.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "field/cholmod_solver.h"
+#include "field/internal/lattice_green.h"
+
+namespace shoal::field {
+
+namespace {
+
+constexpr double kMinWaterConductivity = 0.005;  // [S/m] fresh water (DESIGN.md)
+constexpr double kMaxWaterConductivity = 5.0;    // [S/m] sea water
+
+double HalfPhysicalMemory() {
+  const long pages = sysconf(_SC_PHYS_PAGES);
+  const long page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? 0.5 * static_cast<double>(pages) * page : 4e9;
+}
+
+std::string Where(const Eigen::Vector3d& p) {
+  return fmt::format("({:.4g}, {:.4g}, {:.4g}) m", p.x(), p.y(), p.z());
+}
+
+}  // namespace
+
+double EstimateGridMemoryBytes(const Grid& grid, int num_rhs) {
+  // Per cell: the map (3 faces, sigma, fractions, state: 37 B) twice (previous map for the
+  // change list), the solver's copy of the conductances (33 B), the CSC matrix (4 entries
+  // of value + index + column pointer: 72 B), labelling (8 B), fields (phi, E, J: 56 B)
+  // and 4 vectors per right-hand side (32 B each).
+  constexpr double kPerCell = 2 * 37 + 33 + 72 + 8 + 56;
+  return static_cast<double>(grid.num_cells()) * (kPerCell + 32.0 * std::max(1, num_rhs));
+}
+
+struct FieldSolver::Impl {
+  FieldSpec spec;
+  std::vector<Shape> shapes;
+  ConductivityMap map;
+  bool has_map = false;
+  std::unique_ptr<LinearSolver> solver;
+  SolverStats empty_stats;
+
+  int n() const { return static_cast<int>(spec.grid.num_cells()); }
+
+  void RequireMap() const {
+    if (!has_map) throw InputError("FieldSolver: call Update(shapes) before solving");
+  }
+};
+
+FieldSolver::FieldSolver(const FieldSpec& spec) : impl_(std::make_unique<Impl>()) {
+  const Grid& g = spec.grid;
+  const double s = spec.water_conductivity;
+  if (!(s >= kMinWaterConductivity && s <= kMaxWaterConductivity)) {
+    throw InputError(spec.where, fmt::format("water conductivity = {} S/m; must be in [{}, {}]"
+                                             " (fresh to sea water)",
+                                             s, kMinWaterConductivity, kMaxWaterConductivity));
+  }
+  if (g.nx < 1 || g.ny < 1 || g.nz < 1 || !(g.h > 0) || !std::isfinite(g.h) ||
+      (g.is_2d() && g.nz != 1) || g.num_cells() > std::numeric_limits<int>::max() ||
+      g.num_cells() < 2) {
+    throw InputError(spec.where, fmt::format("grid {} x {} x {} with h = {} m is not a valid grid"
+                                             " (build it with MakeTankGrid; >= 2 cells)",
+                                             g.nx, g.ny, g.nz, g.h));
+  }
+  try {
+    spec.raster.Validate();
+  } catch (const InputError& e) {
+    throw InputError(spec.where, e.what());
+  }
+  if (!(spec.memory_limit_bytes >= 0)) {
+    throw InputError(spec.where, fmt::format("memory_limit_bytes = {}; must be >= 0",
+                                             spec.memory_limit_bytes));
+  }
+  const double limit = spec.memory_limit_bytes > 0 ? spec.memory_limit_bytes : HalfPhysicalMemory();
+  const double need = EstimateGridMemoryBytes(g, 1);
+  if (need > limit) {
+    throw InputError(spec.where, fmt::format(
+        "grid {} x {} x {} = {} cells needs about {:.3g} GB for the conductivity map, operator"
+        " and vectors (before any factor), more than the memory limit of {:.3g} GB; use a"
+        " larger cell size", g.nx, g.ny, g.nz, g.num_cells(), need / 1e9, limit / 1e9));
+  }
+  impl_->spec = spec;
+  if (!impl_->spec.solver_factory) impl_->spec.solver_factory = MakeCholmodFactory();
+  impl_->empty_stats.name = "none";
+}
+
+FieldSolver::~FieldSolver() = default;
+FieldSolver::FieldSolver(FieldSolver&&) noexcept = default;
+FieldSolver& FieldSolver::operator=(FieldSolver&&) noexcept = default;
+
+int FieldSolver::Update(const std::vector<Shape>& shapes) {
+  Impl& m = *impl_;
+  for (const Shape& s : shapes) ValidateShape(s);
+  ConductivityMap next =
+      RasteriseConductivity(m.spec.grid, m.spec.water_conductivity, shapes, m.spec.raster);
+  int changed;
+  if (!m.solver) {
+    m.solver = m.spec.solver_factory(next.system);
+    SHOAL_CHECK(m.solver != nullptr) << "the solver factory returned no solver";
+    m.solver->Setup(next.system);
+    changed = m.n();
+  } else {
+    const std::vector<int> cells = ChangedCells(m.map.system, next.system);
+    changed = static_cast<int>(cells.size());
+    if (!cells.empty()) m.solver->Update(next.system, cells);
+  }
+  m.map = std::move(next);
+  m.has_map = true;
+  m.shapes = shapes;
+  return changed;
+}
+
+CellStencil FieldSolver::Stencil(const Electrode& e) const {
+  const Impl& m = *impl_;
+  m.RequireMap();
+  ValidateElectrode(e);
+  const Grid& g = m.spec.grid;
+  if (!g.Contains_W(e.p_W)) {
+    const Eigen::Vector3d hi = g.origin_W + g.size();
+    throw InputError(e.where, fmt::format("electrode '{}' at {} is outside the water of the tank"
+                                          " [{}, {}]", e.name, Where(e.p_W), Where(g.origin_W),
+                                          Where(hi)));
+  }
+  const double cap = m.spec.raster.max_conductivity_contrast;
+  for (const Shape& s : m.shapes) {
+    const bool insulator = s.conductivity < m.spec.water_conductivity / cap;
+    if (insulator && SignedDistance(s, g.is_2d() ? Eigen::Vector3d(e.p_W.x(), e.p_W.y(),
+                                                                   g.origin_W.z() +
+                                                                       0.5 * g.sheet_depth)
+                                                 : e.p_W) < 0) {
+      throw InputError(e.where, fmt::format("electrode '{}' at {} is inside the insulator '{}';"
+                                            " electrodes must touch water", e.name, Where(e.p_W),
+                                            s.name));
+    }
+  }
+  // Trilinear weights on the surrounding cell centres, clamped at the walls.
+  const int dims[3] = {g.nx, g.ny, g.nz};
+  int i0[3];
+  double t[3];
+  for (int a = 0; a < 3; ++a) {
+    if (a == 2 && g.is_2d()) {
+      i0[a] = 0;
+      t[a] = 0;
+      continue;
+    }
+    const double u = std::clamp((e.p_W[a] - g.origin_W[a]) / g.h - 0.5, 0.0, dims[a] - 1.0);
+    i0[a] = std::min(static_cast<int>(std::floor(u)), std::max(0, dims[a] - 2));
+    t[a] = u - i0[a];
+  }
+  CellStencil st;
+  double total = 0;
+  for (int dz = 0; dz < 2; ++dz)
+    for (int dy = 0; dy < 2; ++dy)
+      for (int dx = 0; dx < 2; ++dx) {
+        const double w = (dx ? t[0] : 1 - t[0]) * (dy ? t[1] : 1 - t[1]) * (dz ? t[2] : 1 - t[2]);
+        if (w <= 0) continue;
+        const int c = g.CellIndex(i0[0] + dx, i0[1] + dy, i0[2] + dz);
+        if (m.map.cell_state[c] == CellState::kSealedPocket) {
+          throw InputError(e.where, fmt::format(
+              "electrode '{}' at {} is in a water pocket sealed off from the rest of the tank by"
+              " insulators; no current can flow between it and the other electrodes",
+              e.name, Where(e.p_W)));
+        }
+        if (!m.map.system.active[c]) continue;
+        st.terms.emplace_back(c, w);
+        total += w;
+      }
+  if (total < 1e-9) {
+    throw InputError(e.where, fmt::format("electrode '{}' at {} has no water cell around it (it"
+                                          " is inside an insulator at this resolution)",
+                                          e.name, Where(e.p_W)));
+  }
+  for (auto& term : st.terms) term.second /= total;
+  return st;
+}
+
+double FieldSolver::SubgridSelfCorrection(const Electrode& e) const {
+  const Impl& m = *impl_;
+  const CellStencil st = Stencil(e);
+  const Grid& g = m.spec.grid;
+  // Conductivity around the electrode: the non-insulating part of its cells.
+  double sigma = 0;
+  for (auto [c, w] : st.terms) {
+    sigma += w * m.map.cell_sigma[c] / std::max(1e-12, 1.0 - m.map.insulator_fraction[c]);
+  }
+  double discrete = 0;  // sum_ij w_i w_j G(c_i - c_j) (3D) or D2 (2D)
+  for (auto [ci, wi] : st.terms) {
+    const auto a = g.CellIjk(ci);
+    for (auto [cj, wj] : st.terms) {
+      const auto b = g.CellIjk(cj);
+      discrete += wi * wj *
+                  (g.is_2d() ? internal::LatticeGreenDifference2(a[0] - b[0], a[1] - b[1])
+                             : internal::LatticeGreen3(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+    }
+  }
+  constexpr double kPi = std::numbers::pi;
+  if (g.is_2d()) {
+    const double d = g.sheet_depth;
+    return (std::log(g.h / e.radius) - internal::kLattice2Offset) / (2 * kPi * sigma * d) +
+           discrete / (sigma * d);
+  }
+  return 1.0 / (4 * kPi * sigma * e.radius) - discrete / (sigma * g.h);
+}
+
+Eigen::MatrixXd FieldSolver::SolveCellCurrents(const Eigen::MatrixXd& q) {
+  Impl& m = *impl_;
+  m.RequireMap();
+  SHOAL_CHECK(q.rows() == m.n()) << q.rows() << " rows for " << m.n() << " cells";
+  Eigen::MatrixXd b = q;
+  for (int c = 0; c < m.n(); ++c) {
+    if (!m.map.system.active[c]) b.row(c).setZero();
+  }
+  Eigen::MatrixXd x;
+  m.solver->Solve(b, &x);
+  if (!x.allFinite()) throw NumericalError("field solve returned non-finite potentials");
+  return x;
+}
+
+namespace {
+void AddStencil(const CellStencil& st, double scale, double* column) {
+  for (auto [c, w] : st.terms) column[c] += scale * w;
+}
+double Read(const CellStencil& st, const double* phi) {
+  double v = 0;
+  for (auto [c, w] : st.terms) v += w * phi[c];
+  return v;
+}
+void CheckPair(const ElectrodePair& p, const CellStencil& a, const CellStencil& b) {
+  if (a.terms == b.terms) {
+    throw InputError(p.plus.where, fmt::format("electrode pair '{}': '{}' and '{}' sit at the same"
+                                               " grid position; separate them by a cell or more",
+                                               p.name, p.plus.name, p.minus.name));
+  }
+}
+}  // namespace
+
+TransferResult FieldSolver::SolveTransfer(const std::vector<ElectrodePair>& emitters,
+                                          const std::vector<ElectrodePair>& receivers) {
+  Impl& m = *impl_;
+  m.RequireMap();
+  const int ne = static_cast<int>(emitters.size());
+  const int nr = static_cast<int>(receivers.size());
+  std::vector<CellStencil> ep(ne), em(ne), rp(nr), rm(nr);
+  for (int e = 0; e < ne; ++e) {
+    ep[e] = Stencil(emitters[e].plus);
+    em[e] = Stencil(emitters[e].minus);
+    CheckPair(emitters[e], ep[e], em[e]);
+  }
+  for (int r = 0; r < nr; ++r) {
+    rp[r] = Stencil(receivers[r].plus);
+    rm[r] = Stencil(receivers[r].minus);
+  }
+  TransferResult out;
+  out.R.setZero(nr, ne);
+  out.self_R.setZero(ne);
+  out.self_R_grid.setZero(ne);
+  if (ne > 0) {
+    Eigen::MatrixXd q = Eigen::MatrixXd::Zero(m.n(), ne);
+    for (int e = 0; e < ne; ++e) {
+      AddStencil(ep[e], 1.0, q.col(e).data());
+      AddStencil(em[e], -1.0, q.col(e).data());
+    }
+    const Eigen::MatrixXd phi = SolveCellCurrents(q);
+    for (int e = 0; e < ne; ++e) {
+      const double* col = phi.col(e).data();
+      for (int r = 0; r < nr; ++r) out.R(r, e) = Read(rp[r], col) - Read(rm[r], col);
+      out.self_R_grid[e] = Read(ep[e], col) - Read(em[e], col);
+      const Electrode& a = emitters[e].plus;
+      const Electrode& b = emitters[e].minus;
+      out.self_R[e] = out.self_R_grid[e] + SubgridSelfCorrection(a) + SubgridSelfCorrection(b) +
+                      a.contact_resistance + b.contact_resistance;
+    }
+  }
+  out.stats = m.solver->stats();
+  return out;
+}
+
+CellFields FieldSolver::ComputeFields(const std::vector<ElectrodePair>& emitters,
+                                      const Eigen::VectorXd& currents) {
+  Impl& m = *impl_;
+  m.RequireMap();
+  if (currents.size() != static_cast<long>(emitters.size())) {
+    throw InputError(fmt::format("ComputeFields: {} currents for {} emitters", currents.size(),
+                                 emitters.size()));
+  }
+  if (!currents.allFinite()) throw InputError("ComputeFields: currents must be finite");
+  Eigen::MatrixXd q = Eigen::MatrixXd::Zero(m.n(), 1);
+  for (size_t e = 0; e < emitters.size(); ++e) {
+    const CellStencil a = Stencil(emitters[e].plus), b = Stencil(emitters[e].minus);
+    CheckPair(emitters[e], a, b);
+    AddStencil(a, currents[e], q.data());
+    AddStencil(b, -currents[e], q.data());
+  }
+  return FieldsFromPotential(SolveCellCurrents(q).col(0));
+}
+
+CellFields FieldSolver::FieldsFromPotential(const Eigen::VectorXd& phi) const {
+  const Impl& m = *impl_;
+  m.RequireMap();
+  const Grid& g = m.spec.grid;
+  const FaceSystem& s = m.map.system;
+  SHOAL_CHECK(phi.size() == m.n()) << phi.size();
+  CellFields f;
+  f.phi = phi;
+  f.E.setZero(3, m.n());
+  f.J.setZero(3, m.n());
+  const double area = g.is_2d() ? g.h * g.sheet_depth : g.h * g.h;
+  const int axes = g.is_2d() ? 2 : 3;
+  const int stride[3] = {1, g.nx, g.nx * g.ny};
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < m.n(); ++c) {
+    if (!s.active[c]) continue;
+    const auto ijk = g.CellIjk(c);
+    for (int a = 0; a < axes; ++a) {
+      const int dim = a == 0 ? g.nx : a == 1 ? g.ny : g.nz;
+      double e_sum = 0, j_sum = 0;
+      int open = 0;
+      for (int side = 0; side < 2; ++side) {
+        int fi[3] = {ijk[0], ijk[1], ijk[2]};
+        if (side == 1) fi[a] += 1;
+        const double gf = a == 0   ? s.gx[s.XFace(fi[0], fi[1], fi[2])]
+                          : a == 1 ? s.gy[s.YFace(fi[0], fi[1], fi[2])]
+                                   : s.gz[s.ZFace(fi[0], fi[1], fi[2])];
+        const int nb_index = ijk[a] + (side == 1 ? 1 : -1);
+        if (!(gf > 0) || nb_index < 0 || nb_index >= dim) continue;
+        const int nb = c + (side == 1 ? stride[a] : -stride[a]);
+        // Difference in the +a direction across this face.
+        const double dphi = side == 1 ? phi[nb] - phi[c] : phi[c] - phi[nb];
+        e_sum += -dphi / g.h;
+        j_sum += -gf * dphi / area;
+        ++open;
+      }
+      f.E(a, c) = open > 0 ? e_sum / open : 0.0;
+      f.J(a, c) = 0.5 * j_sum;
+    }
+  }
+  return f;
+}
+
+const FieldSpec& FieldSolver::model() const { return impl_->spec; }
+
+const ConductivityMap& FieldSolver::map() const {
+  impl_->RequireMap();
+  return impl_->map;
+}
+
+const SolverStats& FieldSolver::solver_stats() const {
+  return impl_->solver ? impl_->solver->stats() : impl_->empty_stats;
+}
+
+}  // namespace shoal::field

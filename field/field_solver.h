@@ -1,0 +1,137 @@
+#pragma once
+/// The field facade: water + obstacles on a grid -> potentials, fields and the transfer-
+/// resistance matrix between electrode pairs.
+///
+///   FieldSolver solver(spec);            // validated model (grid, water, options)
+///   solver.Update(shapes);               // state: conductivity map; workspace: factor
+///   TransferResult t = solver.SolveTransfer(emitters, receivers);   // one multi-RHS solve
+///
+/// Transfer resistance R(r, e) [ohm]: the voltage phi(R+) - phi(R-) at receiver pair r per
+/// ampere driven into emitter pair e (in at E+, out at E-). Because sources and readings use
+/// the same trilinear weights, R(r, e) = R(e, r) exactly in the discrete scheme.
+///
+/// Self-resistance of a driven pair (the pair's own voltage per ampere, for the current
+/// drive and the current mode): the grid value V(E+) - V(E-) plus, per electrode, the
+/// sub-grid correction for its real radius a and its contact resistance Rc:
+///   3D: Delta = 1 / (4 pi sigma a) - (sum_ij w_i w_j G3(c_i - c_j)) / (sigma h),
+///   2D: Delta = [ln(h / a) - gamma - 1.5 ln 2] / (2 pi sigma d)
+///               + (sum_ij w_i w_j D2(c_i - c_j)) / (sigma d),
+/// where w are the electrode's trilinear weights on cells c, G3 is the lattice Green's
+/// function of the 7-point Laplacian (G3(0) = 0.252731: a point source at a cell centre
+/// acts like a sphere of radius h / (4 pi G3(0)) = 0.3149 h), D2(r) = G2(0) - G2(r) of the
+/// 5-point Laplacian (D2 = 0, 1/4, 1/pi at offsets 0, 1, diagonal; a cell-centre source acts
+/// like a disc of radius 0.1985 h), gamma is Euler's constant, d the sheet depth and sigma
+/// the conductivity around the electrode. The correction replaces the grid's regularised
+/// self-potential by the continuum one of a sphere (3D) or line electrode (2D) of radius a;
+/// it assumes a is small against the distance to walls, obstacles and the other electrode.
+
+#include <Eigen/Core>
+#include <utility>
+#include <vector>
+
+#include "common/error.h"
+#include "field/conductivity_map.h"
+#include "field/electrode.h"
+#include "field/grid.h"
+#include "field/linear_solver.h"
+#include "field/shape.h"
+
+namespace shoal::field {
+
+/// Everything that defines a field problem except the moving parts (shapes, electrodes).
+struct FieldSpec {
+  Grid grid;                        ///< from MakeTankGrid
+  double water_conductivity = 0.05; ///< [S/m], range [0.005, 5]
+  RasterOptions raster;
+  /// Makes the linear solver; empty = CHOLMOD (MakeCholmodFactory()).
+  LinearSolverFactory solver_factory;
+  /// Memory budget for the grid arrays [bytes]; 0 = half of the physical memory. A grid whose
+  /// estimate (EstimateGridMemoryBytes) exceeds it is refused before anything is allocated.
+  double memory_limit_bytes = 0;
+  SourceLocation where;             ///< prefix for messages about the spec
+};
+
+/// Estimated bytes of the conductivity map, operator and solve vectors of `grid` with
+/// `num_rhs` right-hand sides (not counting a direct solver's factor, which CholmodSolver
+/// checks itself after its symbolic analysis).
+double EstimateGridMemoryBytes(const Grid& grid, int num_rhs);
+
+/// A sparse sampling stencil: cells and weights summing to 1.
+struct CellStencil {
+  std::vector<std::pair<int, double>> terms;  ///< (cell index, weight)
+};
+
+/// Cell-centred fields of one solve.
+struct CellFields {
+  Eigen::VectorXd phi;  ///< potential [V], one per cell (0 in dropped cells)
+  /// Electric field -grad phi [V/m], 3 x num_cells: per axis the mean of the two face
+  /// gradients, over the faces open to current (z row 0 in 2D).
+  Eigen::Matrix3Xd E;
+  /// Current density [A/m^2], 3 x num_cells: per axis the mean of the two face current
+  /// densities (face current / face area; closed faces carry 0).
+  Eigen::Matrix3Xd J;
+};
+
+struct TransferResult {
+  /// receivers x emitters [ohm]: phi(R+) - phi(R-) per ampere into E+ and out of E-.
+  Eigen::MatrixXd R;
+  /// Per emitter: V(E+) - V(E-) per ampere including the sub-grid and contact corrections.
+  Eigen::VectorXd self_R;
+  /// Per emitter: the grid value V(E+) - V(E-) per ampere, uncorrected.
+  Eigen::VectorXd self_R_grid;
+  SolverStats stats;  ///< the linear solver's counters after this solve
+};
+
+class FieldSolver {
+ public:
+  /// Validates `spec` (InputError naming key, value and range, prefixed by spec.where) and
+  /// checks the memory estimate; nothing is rasterised or factorised yet.
+  explicit FieldSolver(const FieldSpec& spec);
+  ~FieldSolver();
+  FieldSolver(FieldSolver&&) noexcept;
+  FieldSolver& operator=(FieldSolver&&) noexcept;
+
+  /// Re-rasterises the conductivity map for `shapes` (world poses) and updates the solver
+  /// (Setup the first time; Update with the changed cells after). Returns the number of
+  /// changed cells. Throws InputError for an invalid shape, NumericalError if the solver fails.
+  int Update(const std::vector<Shape>& shapes);
+
+  /// Transfer resistances between every emitter and every receiver pair, and the emitters'
+  /// self-resistances: one multi-RHS solve with one column per emitter. Requires Update().
+  /// Throws InputError if an electrode is outside the water, inside an insulator or in a
+  /// sealed-off pocket (naming it), NumericalError if the solve fails.
+  TransferResult SolveTransfer(const std::vector<ElectrodePair>& emitters,
+                               const std::vector<ElectrodePair>& receivers);
+
+  /// Fields of the superposed drive: currents[e] amperes through emitters[e].
+  CellFields ComputeFields(const std::vector<ElectrodePair>& emitters,
+                           const Eigen::VectorXd& currents);
+
+  /// Low level: potentials [V] (num_cells x k) for cell current injections q [A]
+  /// (num_cells x k; entries in dropped cells are ignored). Columns with a nonzero sum send
+  /// the net current to the ground cell.
+  Eigen::MatrixXd SolveCellCurrents(const Eigen::MatrixXd& q);
+
+  /// Fields from a potential vector (one column of SolveCellCurrents).
+  CellFields FieldsFromPotential(const Eigen::VectorXd& phi) const;
+
+  /// Trilinear stencil of a point in water (the electrode weights). Throws InputError as
+  /// SolveTransfer does for a bad position.
+  CellStencil Stencil(const Electrode& electrode) const;
+
+  /// Sub-grid self-resistance correction Delta [ohm] of one electrode (see file comment),
+  /// without its contact resistance.
+  double SubgridSelfCorrection(const Electrode& electrode) const;
+
+  const FieldSpec& model() const;
+  /// The current conductivity map (state). Requires Update().
+  const ConductivityMap& map() const;
+  /// The linear solver's counters.
+  const SolverStats& solver_stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace shoal::field

@@ -1,0 +1,26 @@
+# shoal_render: off-screen OpenGL (OSMesa, GL 4.5 core) field maps and plots written as PNG.
+# OSMesa, libpng and FreeType stay behind render's own headers (GlContext, png_io, FontAtlas).
+add_library(shoal_render
+  canvas.cc
+  color_scale.cc
+  colormap.cc
+  field_map.cc
+  font_atlas.cc
+  image.cc
+  marching_squares.cc
+  png_io.cc
+  quantity.cc
+  renderer.cc
+  scalar_field.cc
+  scene.cc
+  slice_scene.cc
+  ticks.cc
+  internal/axes.cc
+  internal/gpu_state.cc
+  internal/osmesa_context.cc
+  internal/viridis_table.cc
+)
+target_include_directories(shoal_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shoal_render
+  PUBLIC shoal_common
+  PRIVATE OSMesa::OSMesa PNG::PNG Freetype::Freetype)

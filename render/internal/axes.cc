@@ -1,0 +1,133 @@
+#include "render/internal/axes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/ticks.h"
+
+namespace shoal::render::internal {
+
+Style Style::ForSize(int width, int height) {
+  const double k = std::min(height / 768.0, width / 1024.0);
+  Style s;
+  s.tick_px = std::clamp(static_cast<int>(std::lround(15 * k)), 9, 60);
+  s.label_px = std::clamp(static_cast<int>(std::lround(17 * k)), 10, 68);
+  s.title_px = std::clamp(static_cast<int>(std::lround(20 * k)), 11, 80);
+  s.line_w = std::max(1.0, 1.5 * k);
+  s.frame_w = std::max(1.0, 1.2 * k);
+  return s;
+}
+
+Color SeriesColor(int i) {
+  static constexpr uint32_t kPalette[8] = {0x0072B2, 0xD55E00, 0x009E73, 0xCC79A7,
+                                           0xE69F00, 0x56B4E9, 0x000000, 0xF0E442};
+  return Color::Hex(kPalette[static_cast<size_t>(((i % 8) + 8) % 8)]);
+}
+
+void PadRange(double* lo, double* hi, double pad) {
+  if (!(std::isfinite(*lo) && std::isfinite(*hi)) || *lo > *hi) {
+    *lo = 0;
+    *hi = 1;
+    return;
+  }
+  if (*hi - *lo <= 1e-300) {
+    const double m = std::max(std::fabs(*lo) * 0.1, 0.5);
+    *lo -= m;
+    *hi += m;
+    return;
+  }
+  const double span = *hi - *lo;
+  *lo -= pad * span;
+  *hi += pad * span;
+}
+
+void DrawAxes(Canvas& c, const Frame& f, const Style& s, const std::string& xlabel,
+              const std::string& ylabel, bool grid, bool yticks) {
+  const Color ink = Ink();
+  const Color grid_color = Color::Hex(0xe6e6e6);
+  const double tick_len = std::round(s.tick_px * 0.4);
+  const int xtarget = std::max(3, static_cast<int>((f.x1 - f.x0) / (s.tick_px * 6)));
+  const int ytarget = std::max(3, static_cast<int>((f.y1 - f.y0) / (s.tick_px * 3.5)));
+  const std::vector<double> xt = LinearTicks(f.xlo, f.xhi, xtarget);
+  const double xstep = NiceStep(f.xlo, f.xhi, xtarget);
+  std::vector<double> yt;
+  double ystep = 1;
+  if (yticks) {
+    yt = LinearTicks(f.ylo, f.yhi, ytarget);
+    ystep = NiceStep(f.ylo, f.yhi, ytarget);
+  }
+  if (grid) {
+    for (double x : xt) c.Line({f.X(x), f.y0}, {f.X(x), f.y1}, 1.0, grid_color);
+    for (double y : yt) c.Line({f.x0, f.Y(y)}, {f.x1, f.Y(y)}, 1.0, grid_color);
+  }
+  for (double x : xt) {
+    const double px = f.X(x);
+    c.Line({px, f.y1}, {px, f.y1 + tick_len}, s.frame_w, ink);
+    c.Text(px, f.y1 + tick_len + 2, FormatTick(x, xstep), s.tick_px, ink, HAlign::kCenter,
+           VAlign::kTop);
+  }
+  double max_label = 0;
+  for (double y : yt) {
+    const double py = f.Y(y);
+    c.Line({f.x0 - tick_len, py}, {f.x0, py}, s.frame_w, ink);
+    const std::string label = FormatTick(y, ystep);
+    max_label = std::max(max_label, c.MeasureText(label, s.tick_px).width);
+    c.Text(f.x0 - tick_len - 4, py, label, s.tick_px, ink, HAlign::kRight, VAlign::kMiddle);
+  }
+  c.StrokeRect(f.x0, f.y0, f.x1, f.y1, s.frame_w, ink);
+  if (!xlabel.empty()) {
+    c.Text(0.5 * (f.x0 + f.x1), f.y1 + tick_len + s.tick_px * 1.5 + 6, xlabel, s.label_px, ink,
+           HAlign::kCenter, VAlign::kTop);
+  }
+  if (!ylabel.empty()) {
+    const double x = f.x0 - tick_len - 10 - (yticks ? max_label : 0) - s.label_px * 0.4;
+    c.Text(x, 0.5 * (f.y0 + f.y1), ylabel, s.label_px, ink, HAlign::kCenter, VAlign::kBottom, true);
+  }
+}
+
+void DrawTitle(Canvas& c, const Style& s, const std::string& title, const std::string& subtitle) {
+  const double y = std::round(s.title_px * 0.6);
+  c.Text(c.width() * 0.5, y, title, s.title_px, Ink(), HAlign::kCenter, VAlign::kTop);
+  if (!subtitle.empty()) {
+    c.Text(c.width() * 0.5, y + s.title_px * 1.35, subtitle, s.tick_px, Color::Hex(0x555555),
+           HAlign::kCenter, VAlign::kTop);
+  }
+}
+
+void HaloText(Canvas& c, double x, double y, const std::string& text, int px, Color ink,
+              Color halo, HAlign h, VAlign v) {
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (dx != 0 || dy != 0) c.Text(x + dx, y + dy, text, px, halo, h, v);
+    }
+  }
+  c.Text(x, y, text, px, ink, h, v);
+}
+
+void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<LegendEntry>& entries) {
+  if (entries.empty()) return;
+  const double pad = s.tick_px * 0.6, line_len = s.tick_px * 2.0, row = s.tick_px * 1.5;
+  double text_w = 0;
+  for (const auto& e : entries) text_w = std::max(text_w, c.MeasureText(e.label, s.tick_px).width);
+  const double w = pad * 3 + line_len + text_w, h = pad * 2 + row * static_cast<double>(entries.size());
+  const double x0 = std::round(f.x1 - w - 10), y0 = std::round(f.y0 + 10);
+  c.FillRect(x0, y0, x0 + w, y0 + h, Color{1, 1, 1, 0.88f});
+  c.StrokeRect(x0, y0, x0 + w, y0 + h, 1.0, Color::Hex(0xb0b0b0));
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const auto& e = entries[i];
+    const double cy = y0 + pad + row * (static_cast<double>(i) + 0.5);
+    const double lx0 = x0 + pad, lx1 = lx0 + line_len;
+    if (e.mark == LegendMark::kLine || e.mark == LegendMark::kLineMarker) {
+      c.Line({lx0, cy}, {lx1, cy}, s.line_w * 1.3, e.color);
+    }
+    if (e.mark == LegendMark::kMarker || e.mark == LegendMark::kLineMarker) {
+      c.FillCircle({0.5 * (lx0 + lx1), cy}, s.tick_px * 0.3, e.color);
+    }
+    if (e.mark == LegendMark::kPoint) {
+      c.FillRect(0.5 * (lx0 + lx1) - 3, cy - 3, 0.5 * (lx0 + lx1) + 3, cy + 3, e.color.WithAlpha(1));
+    }
+    c.Text(lx1 + pad, cy, e.label, s.tick_px, Ink(), HAlign::kLeft, VAlign::kMiddle);
+  }
+}
+
+}  // namespace shoal::render::internal
