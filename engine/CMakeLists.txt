@@ -6,6 +6,12 @@ set(SHOAL_ENGINE_SOURCES
   body_world.cc
   event_queue.cc
   hardware_chain.cc
+  scene_bodies.cc
+  coupling.cc
+  self_calibration.cc
+  simulation.cc
+  run_output.cc
+  run_summary.cc
 )
 add_library(shoal_engine ${SHOAL_ENGINE_SOURCES})
 target_include_directories(shoal_engine PUBLIC ${PROJECT_SOURCE_DIR})
@@ -14,11 +20,7 @@ target_link_libraries(shoal_engine
   PUBLIC shoal_common Eigen3::Eigen
   PRIVATE ${BULLET_LIBRARIES} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
           OpenMP::OpenMP_CXX)
-foreach(lib shoal_oscillators shoal_field)
-  if(TARGET ${lib})
-    target_link_libraries(shoal_engine PUBLIC ${lib})
-  endif()
-endforeach()
+target_link_libraries(shoal_engine PUBLIC shoal_oscillators shoal_field)
 
 # Scene files: data model, TOML loader and writer, validation (owned by "scenes"). A library of
 # its own so that tools and tests can read scenes without the Bullet world; shoal_engine links it.

@@ -258,6 +258,11 @@ void BodyWorld::RemoveBody(int id) {
   e.alive = false;
 }
 
+void BodyWorld::SetHydro(int id, const BodyHydroModel& hydro) {
+  SHOAL_CHECK(Contains(id)) << "no body " << id;
+  impl_->bodies[id].model.hydro = hydro;
+}
+
 bool BodyWorld::Contains(int id) const {
   return id >= 0 && id < static_cast<int>(impl_->bodies.size()) && impl_->bodies[id].alive;
 }

@@ -91,6 +91,8 @@ class BodyWorld {
   int AddBody(const BodyModel& body);
   /// Removes a body from the simulation; its id stays invalid afterwards.
   void RemoveBody(int id);
+  /// Replaces the hydrodynamic coefficients of body `id` (a `set` event on buoyancy or drag).
+  void SetHydro(int id, const BodyHydroModel& hydro);
   /// True while `id` is in the world.
   bool Contains(int id) const;
 

@@ -86,6 +86,16 @@ double HighPassFilter::Output(double t) {
 Receiver::Receiver(const ReceiverModel& model, double volts_per_unit, uint64_t seed)
     : model_(model), volts_per_unit_(volts_per_unit), filter_(model.highpass_cutoff), rng_(seed) {}
 
+void Receiver::SetModel(const ReceiverModel& model, double volts_per_unit) {
+  if (model.highpass_cutoff != model_.highpass_cutoff) {
+    HighPassFilter f(model.highpass_cutoff);
+    f.SetInput(0.0, 0.0);
+    filter_ = f;
+  }
+  model_ = model;
+  volts_per_unit_ = volts_per_unit;
+}
+
 void Receiver::SetInput(double t, double volts) {
   filter_.SetInput(t, volts);
   input_ = volts;

@@ -109,6 +109,8 @@ class Receiver {
   /// ADC sample at time `t`, with noise of standard deviation `noise_sigma` [V].
   ReceiverSample Sample(double t, double noise_sigma);
   const ReceiverModel& model() const { return model_; }
+  /// Changes the chain's parameters (a `set` event) keeping the filter and noise state.
+  void SetModel(const ReceiverModel& model, double volts_per_unit);
 
  private:
   ReceiverModel model_;

@@ -336,19 +336,35 @@ std::optional<ElectrodePairSpec> ReadPair(TomlTable& dev,
   return pair;
 }
 
-void ReadOscillator(TomlTable& dev, const std::string& path, OscillatorSpec& o) {
+void ReadOscillator(TomlTable& dev,
+                    const std::string& path,
+                    bool emit,
+                    bool receive,
+                    OscillatorSpec& o) {
+  const bool self_coupled = emit && receive;
   auto t = dev.Table("oscillator", path + ".oscillator", &o.loc);
-  if (!t) return;
+  if (!t) {
+    if (!self_coupled) o.k1 = 0.0;  // nothing to calibrate
+    return;
+  }
   o.alpha = t->Number("alpha", o.alpha, kAlpha, "");
   o.x0 = t->Number("x0", o.x0, kX0, "");
   o.k2 = t->Number("k2", o.k2, kCoefficient, "");
   o.k1 = t->NumberOrAuto("k1", std::nullopt, kK1, "");
+  if (!self_coupled) {
+    // Calibration needs the device's own emission at its own receiver.
+    if (t->Has("k1") && !o.k1)
+      throw t->Error("k1", "k1 = \"auto\" calibrates the self-signal, but the device does not " +
+                               std::string(emit ? "receive" : "emit") + "; set k1 = 0 or remove it");
+    if (!t->Has("k1")) o.k1 = 0.0;
+  }
   if (t->Has("k1_negative")) {
     if (!o.k1)
       throw t->Error("k1_negative", "k1_negative needs a numeric k1 (k1 = \"auto\" calibrates "
                                     "both signs); set k1 or remove k1_negative");
     o.k1_negative = t->Number("k1_negative", 0.0, kK1, "");
   }
+  o.k1_offset = t->Number("k1_offset", o.k1_offset, kK1, "");
   o.k3 = t->Number("k3", o.k3, kCoefficient, "");
   o.k4 = t->Number("k4", o.k4, kCoefficient, "");
   o.divergence_limit = t->Number("divergence_limit", o.divergence_limit, Range{1.0, 1e6}, "");
@@ -448,6 +464,15 @@ DeviceSpec ReadDevice(TomlTable& parent, const toml::table& table, size_t index)
   TomlTable t = parent.Child(table, path, &d.loc);
   d.name = t.RequiredString("name");
   d.body = t.String("body", "");
+  if (d.body.empty()) {
+    d.position = t.Vec3("position", d.position, kCoordinate, "m");
+    d.orientation_deg = t.Vec3("orientation_deg", d.orientation_deg, kAngle, "deg");
+  } else {
+    for (std::string_view key : {"position", "orientation_deg"})
+      if (t.Has(key))
+        throw t.Error(key, "a device on body " + Quoted(d.body) + " uses the body's frame; "
+                           "place the body instead, or remove 'body' for a fixed holder");
+  }
   d.mode = t.Enum<DeviceMode>("mode", d.mode);
   d.role = t.Enum<DeviceRole>("role", d.role);
   d.emit = t.Bool("emit", d.emit);
@@ -490,7 +515,7 @@ DeviceSpec ReadDevice(TomlTable& parent, const toml::table& table, size_t index)
     } else {
       if (t.Has("mirror"))
         throw t.Error("mirror", "[mirror] needs role = \"mirror\"");
-      ReadOscillator(t, path, d.oscillator);
+      ReadOscillator(t, path, d.emit, d.receive, d.oscillator);
     }
     if (!d.emit && !d.receive)
       throw t.Error("receive", "the device neither emits nor receives; set emit or receive to "

@@ -48,7 +48,7 @@ SHOAL_NAME_TABLE(FieldQuantity, {FieldQuantity::kPotential, "potential"},
 SHOAL_NAME_TABLE(TraceQuantity, {TraceQuantity::kX, "x"}, {TraceQuantity::kEmitted, "emitted"},
                  {TraceQuantity::kReceived, "received"},
                  {TraceQuantity::kCompensated, "compensated"},
-                 {TraceQuantity::kImpedance, "impedance"})
+                 {TraceQuantity::kImpedance, "impedance"}, {TraceQuantity::kRatio, "ratio"})
 #undef SHOAL_NAME_TABLE
 
 template <class E>

@@ -232,7 +232,8 @@ enum class DeviceRole {
   kMirror,      ///< electrical mirror: senses, then re-emits gain * xi_w[n - delay]
 };
 
-/// Two electrodes (body frame; world frame when the device has no body).
+/// Two electrodes in the device frame (the body frame, or the holder frame of a body-less
+/// device).
 struct ElectrodePairSpec {
   Eigen::Vector3d plus = Eigen::Vector3d::Zero();   ///< [m] E+ or R+
   Eigen::Vector3d minus = Eigen::Vector3d::Zero();  ///< [m] E- or R-
@@ -253,11 +254,16 @@ struct OscillatorSpec {
   double alpha = 3.1;  ///< control parameter a, [-1, 4]
   double x0 = 0.1;     ///< initial state, [-2, 2]
   double k2 = 0.0;     ///< coupling coefficient on (xi_w - k1 xi_o), [-5, 5]
-  /// Self-compensation k1. nullopt ("auto"): found by self-calibration (DeviceSpec
-  /// ::calibration). A number: used for both signs unless k1_negative is given. [-10, 10]
+  /// Self-compensation k1. nullopt ("auto", the default for devices that both emit and
+  /// receive): found by self-calibration (DeviceSpec::calibration). A number: used for both
+  /// signs unless k1_negative is given. [-10, 10]. Devices that only emit or only receive
+  /// default to 0 (nothing to compensate).
   std::optional<double> k1;
   /// k1 for x < 0 when k1 is a number (sign-dependent compensation). nullopt: = k1.
   std::optional<double> k1_negative;
+  /// Added to k1 after calibration (or to the given k1): deliberately unbalances a device
+  /// (paper Part 3, three devices in a line: "slightly unbalanced ... by varying k1"). [-10, 10]
+  double k1_offset = 0.0;
   double k3 = 0.0;  ///< own delayed term k3 x[n-1] (paper eq. 13), [-5, 5]
   double k4 = 0.0;  ///< own delayed term k4 x[n-2], [-5, 5]
   /// |x| above this is divergence: NumericalError naming the device and time. [1, 1e6]
@@ -357,8 +363,14 @@ struct CurrentModeSpec {
 struct DeviceSpec {
   std::string name;  ///< required, unique
   /// Carrying body (an `[[auv]]` name); electrodes are then in its body frame. Empty: the
-  /// device is fixed in the world (a holder in the tank) and electrodes are world-frame.
+  /// device is fixed in the world (a holder in the tank, frame given by position and
+  /// orientation_deg below).
   std::string body;
+  /// [m] body-less devices only: origin of the fixed holder frame H in the world; electrodes
+  /// are given in H (p_W = position + BodyRotation(orientation_deg) * p_H). Zero for devices
+  /// on a body (they use the body frame). See ElectrodeWorldPosition (scene_validation.h).
+  Eigen::Vector3d position{0.0, 0.0, 0.0};
+  Eigen::Vector3d orientation_deg{0.0, 0.0, 0.0};  ///< [deg] holder frame, body-less only
   DeviceMode mode = DeviceMode::kPotential;
   DeviceRole role = DeviceRole::kOscillator;
   bool emit = true;     ///< drives its emitter (false: listens only, paper Part 1 / 3)
@@ -453,7 +465,14 @@ struct FieldMapSpec {
 };
 
 /// Trace quantity of a plot.
-enum class TraceQuantity { kX, kEmitted, kReceived, kCompensated, kImpedance };
+enum class TraceQuantity {
+  kX,            ///< the map state x_n
+  kEmitted,      ///< xi_o (map units)
+  kReceived,     ///< xi_w (map units)
+  kCompensated,  ///< xi_w - k1 xi_o (paper fig:coeffk10)
+  kImpedance,    ///< current mode: RMS impedance [Ohm]
+  kRatio,        ///< xi_w / xi_o, the raw k1 estimate (paper fig:coeffk1)
+};
 
 /// `[[output.plot]]`: a PNG time-series plot.
 struct PlotSpec {

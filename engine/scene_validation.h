@@ -18,8 +18,9 @@ namespace shoal::engine {
 /// Throws InputError for the first impossible setup found (see above); returns when valid.
 void ValidateSceneGeometry(const SceneSpec& scene);
 
-/// World position [m] at t = 0 of a device electrode given in the device frame (the body
-/// frame when the device rides on a body, else the world).
+/// World position [m] at t = 0 of a device electrode given in the device frame: the body
+/// frame at the body's initial pose when the device rides on a body, else the device's fixed
+/// holder frame (DeviceSpec::position, orientation_deg).
 Eigen::Vector3d ElectrodeWorldPosition(const SceneSpec& scene,
                                        const DeviceSpec& device,
                                        const Eigen::Vector3d& p_device);

@@ -135,6 +135,9 @@ void WriteDevice(std::ostream& o, const DeviceSpec& d) {
   o << "\n[[device]]\n";
   o << "name = " << Str(d.name) << "\n";
   o << "body = " << Str(d.body) << "\n";
+  if (d.body.empty())
+    o << "position = " << Vec(d.position) << "\norientation_deg = " << Vec(d.orientation_deg)
+      << "\n";
   o << "mode = " << Str(std::string(ToString(d.mode))) << "\n";
   o << "role = " << Str(std::string(ToString(d.role))) << "\n";
   if (!current) o << "emit = " << Bool(d.emit) << "\nreceive = " << Bool(d.receive) << "\n";
@@ -149,6 +152,7 @@ void WriteDevice(std::ostream& o, const DeviceSpec& d) {
     o << "alpha = " << Num(x.alpha) << "\nx0 = " << Num(x.x0) << "\nk2 = " << Num(x.k2)
       << "\nk1 = " << Auto(x.k1) << "\n";
     if (x.k1_negative) o << "k1_negative = " << Num(*x.k1_negative) << "\n";
+    o << "k1_offset = " << Num(x.k1_offset) << "\n";
     o << "k3 = " << Num(x.k3) << "\nk4 = " << Num(x.k4)
       << "\ndivergence_limit = " << Num(x.divergence_limit) << "\n";
   }

@@ -57,6 +57,10 @@ double PhysicalMemoryBytes() {
 // A fresh factorisation's residual above this means the system is too ill-conditioned
 // to trust (a well-posed FV system solves to ~1e-13 even at contrast 1e4).
 constexpr double kFreshResidualLimit = 1e-6;
+// Pivot ratio below which the matrix is singular to working precision. A grounded FV
+// Laplacian of N cells at contrast C has a ratio of about 1 / (N C) (>= 1e-11 for the
+// largest grids CHOLMOD can hold); a floating component gives ~1e-16.
+constexpr double kSingularPivotRatio = 1e-14;
 
 // Maps CHOLMOD's status after `what` to a NumericalError (OK returns).
 void CheckStatus(const cholmod_common& cm, const char* what) {
@@ -64,8 +68,9 @@ void CheckStatus(const cholmod_common& cm, const char* what) {
     case CHOLMOD_OK: return;
     case CHOLMOD_NOT_POSDEF:
       throw NumericalError(fmt::format(
-          "CHOLMOD {}: the field matrix is not positive definite (a water region without a"
-          " ground tie, or a negative conductance); check the obstacles and the ground point",
+          "CHOLMOD {}: the field matrix is not positive definite (singular: a water region"
+          " without a ground tie, or a negative conductance); check the obstacles and the"
+          " ground point",
           what));
     case CHOLMOD_DSMALL:
       throw NumericalError(fmt::format(
@@ -256,10 +261,46 @@ struct CholmodSolver::Impl {
     for (long q = 0; q < n(); ++q) inverse_perm[perm[q]] = q;
   }
 
+  // Smallest / largest pivot (D of LDL', squared diagonal of LL').
+  double PivotRatio() const {
+    double lo = std::numeric_limits<double>::infinity(), hi = 0;
+    const auto* x = static_cast<const double*>(L->x);
+    auto visit = [&](double d) {
+      lo = std::min(lo, d);
+      hi = std::max(hi, d);
+    };
+    if (L->is_super) {
+      const auto* super = static_cast<const SuiteSparse_long*>(L->super);
+      const auto* pi = static_cast<const SuiteSparse_long*>(L->pi);
+      const auto* px = static_cast<const SuiteSparse_long*>(L->px);
+      for (size_t sn = 0; sn < L->nsuper; ++sn) {
+        const long ncols = super[sn + 1] - super[sn];
+        const long nrows = pi[sn + 1] - pi[sn];
+        for (long jj = 0; jj < ncols; ++jj) {
+          const double d = x[px[sn] + jj * nrows + jj];
+          visit(d * d);
+        }
+      }
+    } else {
+      const auto* p = static_cast<const SuiteSparse_long*>(L->p);
+      for (size_t j = 0; j < L->n; ++j) {
+        const double d = x[p[j]];
+        visit(L->is_ll ? d * d : d);
+      }
+    }
+    return hi > 0 ? lo / hi : 0.0;
+  }
+
   void Factorise() {
     cholmod_l_factorize(A, L, &cm);
     if (cm.status == CHOLMOD_OK && L->minor < L->n) cm.status = CHOLMOD_NOT_POSDEF;
     CheckStatus(cm, "numeric factorisation");
+    // A floating component has an exactly singular block whose last pivot is rounding
+    // noise (it may come out positive): catch it by the pivot ratio.
+    if (!(PivotRatio() > kSingularPivotRatio)) {
+      cm.status = CHOLMOD_DSMALL;
+      CheckStatus(cm, "numeric factorisation");
+    }
     factor_from_updown = false;
     consecutive_updowns = 0;
   }

@@ -26,7 +26,10 @@ struct SecondIterateOptions {
   double start_radius = 1.5;        ///< starts drawn uniformly in a complex box of this half-size
   int max_newton_iterations = 100;  ///< per start (>= 1)
   double residual_tolerance = 1e-11;  ///< |G(x) - x| accepted as a root
-  double distinct_tolerance = 1e-7;   ///< two roots closer than this are the same root
+  /// Two roots closer than this are the same root. At a bifurcation point a root is multiple,
+  /// Newton converges only linearly and stops ~sqrt(residual_tolerance) = 3e-6 away from it;
+  /// 1e-5 merges those copies (and would merge distinct roots closer than 1e-5).
+  double distinct_tolerance = 1e-5;
   double real_tolerance = 1e-9;       ///< |Im x| below this: the root is real
   uint64_t seed = 1;                ///< seed of the starting points
   /// Throws shoal::InputError naming the field.

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/error.h"
+#include "render/gl_context.h"
 #include "render/internal/gpu_state.h"
 
 namespace shoal::render {
@@ -153,10 +154,11 @@ void Canvas::FillPolygon(const std::vector<Vec2>& p, Color c) {
     y0 = std::min(y0, q.y);
     y1 = std::max(y1, q.y);
   }
+  // Cover pass: paints where the stencil is odd and zeroes it again (no full-screen clear).
+  glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
   FillRect(x0 - 1, y0 - 1, x1 + 1, y1 + 1, c);
   Flush();
   glDisable(GL_STENCIL_TEST);
-  glClear(GL_STENCIL_BUFFER_BIT);
 }
 
 void Canvas::HatchPolygon(const std::vector<Vec2>& p, double spacing, double w, Color c) {
@@ -177,8 +179,14 @@ void Canvas::HatchPolygon(const std::vector<Vec2>& p, double spacing, double w, 
     Line({y0 - 2 + d, y0 - 2}, {y1 + 2 + d, y1 + 2}, w, c);
   }
   Flush();
+  // Reset the stencil over the polygon's bounding box only.
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glStencilFunc(GL_ALWAYS, 0, 0xff);
+  glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
+  FillRect(x0 - 1, y0 - 1, x1 + 1, y1 + 1, {});
+  Flush();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   glDisable(GL_STENCIL_TEST);
-  glClear(GL_STENCIL_BUFFER_BIT);
 }
 
 void Canvas::Line(Vec2 a, Vec2 b, double w, Color c) {
@@ -307,6 +315,7 @@ void Canvas::Points(const std::vector<float>& xy, double size, Color c) {
   for (size_t i = 0; i + 1 < xy.size(); i += 2) {
     vertices_.insert(vertices_.end(), {xy[i], xy[i + 1], 0.f, 0.f, c.r, c.g, c.b, c.a});
   }
+  if (vertices_.size() > (size_t{1} << 22)) Flush();  // keep the vertex buffer below 16 MB
 }
 
 TextExtent Canvas::MeasureText(std::string_view utf8, int px) {

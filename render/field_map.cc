@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "render/internal/axes.h"
+#include "render/internal/colorbar.h"
 #include "render/marching_squares.h"
 #include "render/ticks.h"
 
@@ -36,35 +37,6 @@ double ScaleBarLength(double target) {
     if (m * d <= cm) best = m * d;
   }
   return best / 100;
-}
-
-void DrawColorBar(Canvas& c, const FieldMapLayout& L, const ColorScale& scale, ColormapKind cmap,
-                  const std::vector<double>& iso_levels, const QuantityInfo& q, const Style& s) {
-  constexpr int kBarCells = 256;
-  std::vector<float> t(kBarCells);
-  for (int j = 0; j < kBarCells; ++j) t[static_cast<size_t>(j)] = (j + 0.5f) / kBarCells;
-  c.ColormappedImage(L.bar_x0, L.bar_y0, L.bar_x1, L.bar_y1, 1, kBarCells, t, cmap, true, {});
-  const Color ink = Ink();
-  auto ybar = [&](double v) { return L.bar_y1 - scale.Normalize(v) * (L.bar_y1 - L.bar_y0); };
-  for (double v : iso_levels) {
-    c.Line({L.bar_x0, ybar(v)}, {L.bar_x1, ybar(v)}, 1.0, Color::Hex(0x202020, 0.7f));
-  }
-  c.StrokeRect(L.bar_x0, L.bar_y0, L.bar_x1, L.bar_y1, s.frame_w, ink);
-  const double tick_len = std::round(s.tick_px * 0.4);
-  double max_w = 0;
-  const double step = scale.TickStep();
-  for (double v : scale.Ticks()) {
-    const double y = ybar(v);
-    c.Line({L.bar_x1, y}, {L.bar_x1 + tick_len, y}, s.frame_w, ink);
-    const std::string label = FormatTick(v, step);
-    max_w = std::max(max_w, c.MeasureText(label, s.tick_px).width);
-    c.Text(L.bar_x1 + tick_len + 4, y, label, s.tick_px, ink, HAlign::kLeft, VAlign::kMiddle);
-  }
-  std::string label = q.symbol + " [" + q.unit + "]";
-  if (scale.kind() == ScaleKind::kSymLog) label += ", symlog (linear below " + FormatTick(scale.linthresh(), 0) + ")";
-  if (scale.kind() == ScaleKind::kLog) label += ", log";
-  c.Text(L.bar_x1 + tick_len + 10 + max_w, 0.5 * (L.bar_y0 + L.bar_y1), label, s.label_px, ink,
-         HAlign::kCenter, VAlign::kTop, true);
 }
 
 void DrawBodies(Canvas& c, const FieldMapLayout& L, const SliceScene& scene, const Style& s) {
@@ -178,6 +150,7 @@ FieldMapLayout ComputeFieldMapLayout(const ScalarField2D& f, const FieldMapOptio
   const double w = std::floor((L.u1 - L.u0) * k), h = std::floor((L.v1 - L.v0) * k);
   L.plot_x0 = std::round(left + 0.5 * (aw - w));
   L.plot_y0 = std::round(top + 0.5 * (ah - h));
+  L.title_y = std::round(0.5 * (ah - h) + s.title_px * 0.6);
   L.plot_x1 = L.plot_x0 + w;
   L.plot_y1 = L.plot_y0 + h;
   const double bar_w = std::round(s.tick_px * 1.4);
@@ -274,8 +247,9 @@ Image RenderFieldMap(Renderer& renderer, const ScalarField2D& f, const SliceScen
     internal::Frame fr{L.plot_x0, L.plot_y0, L.plot_x1, L.plot_y1, L.u0, L.u1, L.v0, L.v1};
     internal::DrawAxes(c, fr, s, f.u_label + " [m]", f.v_label + " [m]", false);
   }
-  DrawColorBar(c, L, scale, cmap, levels, q, s);
-  internal::DrawTitle(c, s, o.title.empty() ? DefaultTitle(scene, o) : o.title, o.subtitle);
+  internal::DrawColorBar(c, L.bar_x0, L.bar_y0, L.bar_x1, L.bar_y1, scale, cmap, levels, q, s);
+  internal::DrawTitle(c, s, o.title.empty() ? DefaultTitle(scene, o) : o.title, o.subtitle,
+                     L.title_y);
   return c.Finish();
 }
 

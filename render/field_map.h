@@ -43,6 +43,7 @@ struct FieldMapLayout {
   double plot_x0, plot_y0, plot_x1, plot_y1;  ///< the field's grid extent
   double bar_x0, bar_y0, bar_x1, bar_y1;      ///< the colour bar
   double u0, v0, u1, v1;                      ///< world extent shown [m]
+  double title_y;                             ///< top of the title
   int font_px;                                ///< tick-label font size
   /// Pixel position of the world point (u, v) [m].
   Vec2 ToPixel(double u, double v) const;

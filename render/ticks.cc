@@ -68,10 +68,14 @@ std::string FormatTick(double value, double step) {
   const double a = std::fabs(value);
   char buf[64];
   if (a == 0.0 || (a >= 1e-3 && a < 1e5)) {
-    int decimals = 0;
-    if (step > 0 && step < 1) decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-    if (decimals > 6) decimals = 6;
-    std::snprintf(buf, sizeof(buf), "%.*f", decimals, value);
+    if (step > 0) {
+      int decimals = 0;
+      if (step < 1) decimals = static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+      if (decimals > 6) decimals = 6;
+      std::snprintf(buf, sizeof(buf), "%.*f", decimals, value);
+    } else {
+      std::snprintf(buf, sizeof(buf), "%.3g", value);  // log-type ticks: significant digits
+    }
     std::string s = buf;
     if (s[0] == '-') s = "−" + s.substr(1);  // typographic minus
     return s;

@@ -18,8 +18,9 @@ std::vector<double> LinearTicks(double lo, double hi, int target);
 /// fewer than `min_decades` + 1 decades fall inside, also 2 and 5 times each decade.
 std::vector<double> LogTicks(double lo, double hi, int min_decades = 2);
 
-/// Label of a tick value: fixed notation with as many decimals as `step` needs when
-/// 1e-3 <= |v| < 1e5 (or v = 0); otherwise "2×10⁻⁴" with Unicode superscripts.
+/// Label of a tick value: when 1e-3 <= |v| < 1e5 (or v = 0), fixed notation with as many
+/// decimals as `step` needs (step <= 0: up to 3 significant digits, for log ticks); otherwise
+/// "2×10⁻⁴" with Unicode superscripts. Negative values use the typographic minus "−".
 std::string FormatTick(double value, double step);
 
 /// Unicode superscript digits and minus sign for an integer, e.g. -4 -> "⁻⁴".

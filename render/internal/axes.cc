@@ -85,8 +85,9 @@ void DrawAxes(Canvas& c, const Frame& f, const Style& s, const std::string& xlab
   }
 }
 
-void DrawTitle(Canvas& c, const Style& s, const std::string& title, const std::string& subtitle) {
-  const double y = std::round(s.title_px * 0.6);
+void DrawTitle(Canvas& c, const Style& s, const std::string& title, const std::string& subtitle,
+               double top) {
+  const double y = std::round(top >= 0 ? top : s.title_px * 0.6);
   c.Text(c.width() * 0.5, y, title, s.title_px, Ink(), HAlign::kCenter, VAlign::kTop);
   if (!subtitle.empty()) {
     c.Text(c.width() * 0.5, y + s.title_px * 1.35, subtitle, s.tick_px, Color::Hex(0x555555),
@@ -127,6 +128,77 @@ void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<Leg
       c.FillRect(0.5 * (lx0 + lx1) - 3, cy - 3, 0.5 * (lx0 + lx1) + 3, cy + 3, e.color.WithAlpha(1));
     }
     c.Text(lx1 + pad, cy, e.label, s.tick_px, Ink(), HAlign::kLeft, VAlign::kMiddle);
+  }
+}
+
+}  // namespace shoal::render::internal
+
+namespace shoal::render::internal {
+
+void DrawSeriesLine(Canvas& c, const Frame& f, const std::vector<double>& x,
+                    const std::vector<double>& y, double w, Color color) {
+  const size_t n = std::min(x.size(), y.size());
+  const double cols = std::max(1.0, f.x1 - f.x0);
+  std::vector<Vec2> run;
+  auto flush = [&] {
+    if (run.size() >= 2) c.Polyline(run, w, color);
+    if (run.size() == 1) c.FillCircle(run[0], w, color);
+    run.clear();
+  };
+  // Decimate only when there are many samples per pixel column.
+  const bool decimate = static_cast<double>(n) > 4 * cols;
+  long col = -1;
+  double cmin = 0, cmax = 0, cmin_x = 0, cmax_x = 0;
+  auto emit_col = [&] {
+    if (col < 0) return;
+    if (cmin_x <= cmax_x) {
+      run.push_back({f.X(cmin_x), f.Y(cmin)});
+      if (cmax != cmin) run.push_back({f.X(cmax_x), f.Y(cmax)});
+    } else {
+      run.push_back({f.X(cmax_x), f.Y(cmax)});
+      if (cmax != cmin) run.push_back({f.X(cmin_x), f.Y(cmin)});
+    }
+  };
+  for (size_t i = 0; i < n; ++i) {
+    const bool ok = std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] >= f.xlo && x[i] <= f.xhi;
+    if (!ok) {
+      if (decimate) emit_col();
+      col = -1;
+      flush();
+      continue;
+    }
+    if (!decimate) {
+      run.push_back({f.X(x[i]), f.Y(y[i])});
+      continue;
+    }
+    const long k = static_cast<long>(std::floor(f.X(x[i])));
+    if (k != col) {
+      emit_col();
+      col = k;
+      cmin = cmax = y[i];
+      cmin_x = cmax_x = x[i];
+    } else {
+      if (y[i] < cmin) {
+        cmin = y[i];
+        cmin_x = x[i];
+      }
+      if (y[i] > cmax) {
+        cmax = y[i];
+        cmax_x = x[i];
+      }
+    }
+  }
+  if (decimate) emit_col();
+  flush();
+}
+
+void DrawEvents(Canvas& c, const Frame& f, const Style& s, const std::vector<EventMark>& events) {
+  const Color ec = Color::Hex(0x7a1f1f);
+  for (const EventMark& e : events) {
+    if (!(e.x >= f.xlo && e.x <= f.xhi)) continue;
+    const double px = std::round(f.X(e.x)) + 0.5;
+    c.DashedPolyline({{px, f.y0}, {px, f.y1}}, 1.3, 6, 4, ec);
+    c.Text(px, f.y0 - 4, e.label, s.tick_px, ec, HAlign::kCenter, VAlign::kBottom);
   }
 }
 

@@ -35,7 +35,9 @@ void DrawAxes(Canvas& c, const Frame& f, const Style& s, const std::string& xlab
               const std::string& ylabel, bool grid, bool yticks = true);
 
 // Title (and optional subtitle) centred at the top.
-void DrawTitle(Canvas& c, const Style& s, const std::string& title, const std::string& subtitle);
+// `top` is the y of the title's top edge [px]; negative: 0.6 title heights.
+void DrawTitle(Canvas& c, const Style& s, const std::string& title, const std::string& subtitle,
+               double top = -1);
 
 // Text with a 1-px halo for legibility on colour.
 void HaloText(Canvas& c, double x, double y, const std::string& text, int px, Color ink,
@@ -52,5 +54,22 @@ void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<Leg
 
 // Sensible data range: [lo, hi] padded by `pad` of the span (or +-0.5 when empty).
 void PadRange(double* lo, double* hi, double pad);
+
+}  // namespace shoal::render::internal
+
+namespace shoal::render::internal {
+
+// Draws y(x) as a polyline inside frame f, clipped to the frame's x range, broken at
+// non-finite values; more than two samples per pixel column are reduced to the column's
+// min and max (the envelope stays exact).
+void DrawSeriesLine(Canvas& c, const Frame& f, const std::vector<double>& x,
+                    const std::vector<double>& y, double w, Color color);
+
+struct EventMark {
+  double x;
+  std::string label;
+};
+// Dashed vertical markers at each event time inside [f.xlo, f.xhi], labelled above the frame.
+void DrawEvents(Canvas& c, const Frame& f, const Style& s, const std::vector<EventMark>& events);
 
 }  // namespace shoal::render::internal

@@ -80,9 +80,9 @@ out vec4 o_color;
 void main() {
   if (u_lit == 0) { o_color = v_color; return; }
   vec3 n = normalize(v_normal_eye);
-  if (!gl_FrontFacing) n = -n;
   vec3 l = normalize(u_light);
   vec3 v = normalize(-v_pos_eye);
+  if (dot(n, v) < 0.0) n = -n;  // light the side facing the eye, whatever the winding
   vec3 h = normalize(l + v);
   float diffuse = max(dot(n, l), 0.0);
   float spec = pow(max(dot(n, h), 0.0), 40.0) * 0.35;

@@ -42,7 +42,7 @@ TEST(Delayed, StationaryStateIsFixedUnderTheIteratedNetwork) {
     const NetworkModel m(s);
     NetworkState st = MakeInitialState(m, xs);
     NetworkWorkspace ws(m);
-    Run(m, st, ws, 3);
+    osc::Run(m, st, ws, 3);
     EXPECT_NEAR(st.x[0], xs, kRoundoff) << ToString(form);
   }
 }
@@ -92,8 +92,8 @@ TEST(Delayed, EigenvaluesWithK3ZeroSatisfyTheCubic) {
 
 TEST(Delayed, PositiveK3ShiftsFirstDoublingBackwards) {
   // fig:BFDelay1: 0.45 x_{n-1} shifts the first period doubling to smaller alpha. With k4 = 0
-  // the state x = (1 - a + k3)/a... the fixed point 0 has d = 2 - a; it loses stability when
-  // a root of l^2 - d l - k3 reaches -1: 1 + d - k3 = 0 -> a = 3 - k3 = 2.55.
+  // the fixed point 0 has d = 2 - a; it loses stability when a root of l^2 - d l - k3 reaches
+  // -1: 1 + d - k3 = 0 -> a = 3 - k3 = 2.55.
   const double k3 = 0.45;
   EXPECT_TRUE(DelayedStationaryStates(DelayedForm::kDelayed3Eqs, 2.5, k3, 0.0)[0].stable);
   EXPECT_FALSE(DelayedStationaryStates(DelayedForm::kDelayed3Eqs, 2.6, k3, 0.0)[0].stable);

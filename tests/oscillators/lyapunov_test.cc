@@ -39,12 +39,13 @@ TEST(Lyapunov, PeriodTwoExponentIsHalfLogOfCycleMultiplier) {
   constexpr double kConvergedTol = 1e-9;
   EXPECT_NEAR(MapLyapunov(MapKind::kTransformed, alpha, 0.1, o).exponent, expected, kConvergedTol);
 
-  // Benettin's two-trajectory estimate on the m = 1 network agrees to linearisation error
-  // (separation 1e-9 relative to O(0.1) amplitude).
+  // Benettin's two-trajectory estimate on the m = 1 network: the initial separation direction
+  // in the 3-dim state (x, x_{n-1}, x_{n-2}) aligns with the dominant one only after a few
+  // steps, a one-time O(1) log factor spread over the 1e4 steps: error O(1e-4).
   NetworkSpec s;
   s.alpha = alpha;
   const NetworkModel m(s);
-  constexpr double kBenettinTol = 1e-6;
+  constexpr double kBenettinTol = 5e-4;
   EXPECT_NEAR(NetworkLyapunov(m, MakeInitialState(m, 0.1), o).exponent, expected, kBenettinTol);
 }
 

@@ -48,8 +48,9 @@ TEST(Map, PeriodTwoPointsMatchShiftedLogisticClosedForm) {
 }
 
 TEST(Map, PaperPeriodTwoValuesAtAlpha31) {
-  // Sec. III: "period two (x_n = 0.08714, -0.11940)" at alpha = 3.1 (5 printed digits).
-  constexpr double kPrinted = 5e-6;
+  // Sec. III: "period two (x_n = 0.08714, -0.11940)" at alpha = 3.1; the exact values are
+  // 0.0871472 and -0.1194052, so the paper truncates to 5 decimals: one unit of the last digit.
+  constexpr double kPrinted = 1e-5;
   const auto orbit = MapPeriodTwoOrbit(MapKind::kTransformed, 3.1);
   ASSERT_EQ(orbit.size(), 1u);
   EXPECT_NEAR(orbit[0].high, 0.08714, kPrinted);

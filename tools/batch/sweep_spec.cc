@@ -27,7 +27,9 @@ void CheckKeys(const toml::table& table, const std::vector<std::string>& allowed
     const std::string nearest = NearestName(key.str(), allowed);
     std::string list;
     for (size_t i = 0; i < allowed.size(); ++i) list += (i ? ", " : "") + allowed[i];
-    throw InputError(LocationOf(node, file),
+    const SourceLocation where{file, static_cast<int>(key.source().begin.line),
+                               static_cast<int>(key.source().begin.column)};
+    throw InputError(where.line > 0 ? where : LocationOf(node, file),
                      fmt::format("{}: unknown key '{}'{}; allowed: {}", what, key.str(),
                                  nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest),
                                  list));

@@ -1,0 +1,5 @@
+# Field benchmarks (bench/field_bench.cc) and the PFMG tolerance study
+# (bench/field_tolerance.cc, which writes the table of docs/solver-tolerance.md).
+# bench/report_field.sh runs both and prints the field section of docs/performance.md.
+shoal_add_bench(field_bench SOURCES field_bench.cc LIBS shoal_field)
+shoal_add_bench(field_tolerance SOURCES field_tolerance.cc LIBS shoal_field)

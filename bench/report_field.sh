@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# Field section of docs/performance.md: runs bench/field_bench (all grids, including the big
+# ones) in one process, so every ratio compares numbers measured side by side, and prints
+# Markdown tables with the goals marked met / not met.
+#
+#   bash bench/report_field.sh build-x          # build dir with field_bench built
+#   FIELD_BENCH_FILTER='2d_256|3d_100' bash bench/report_field.sh build-x   # a subset
+#
+# Tables give wall-clock times; the goals also give the CPU time of all threads (CHOLMOD runs
+# OpenBLAS threads, PFMG one), which is less sensitive to other load on a shared machine.
+set -euo pipefail
+build=${1:?usage: report_field.sh <build dir>}
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+bench="$build/bench/field_bench"
+[ -x "$bench" ] || bench="$here/$build/bench/field_bench"
+[ -x "$bench" ] || { echo "report_field.sh: $build/bench/field_bench not built" >&2; exit 1; }
+
+export OMP_WAIT_POLICY=PASSIVE
+json=$(mktemp)
+strategy=$(mktemp)
+trap 'rm -f "$json" "$strategy"' EXIT
+"$bench" --strategy > "$strategy"
+SHOAL_BENCH_BIG=1 timeout 3600 "$bench" --benchmark_filter="${FIELD_BENCH_FILTER:-.}" \
+  --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json >/dev/null
+
+python3 - "$json" "$strategy" <<'PY'
+import json, sys
+runs = json.load(open(sys.argv[1]))["benchmarks"]
+strategy = open(sys.argv[2]).read().strip()
+
+def key(name):  # strip the "/min_time:0.300" suffix
+    return "/".join(p for p in name.split("/") if not p.startswith("min_time"))
+
+res = {key(b["name"]): b for b in runs if b.get("run_type", "iteration") == "iteration"}
+unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
+def ms(name):
+    b = res.get(name)
+    return None if b is None else b["real_time"] * unit[b["time_unit"]]
+def cpu(name):  # CPU time of all threads of the process
+    b = res.get(name)
+    return None if b is None else b["cpu_time"] * unit[b["time_unit"]]
+def ctr(name, c):
+    b = res.get(name)
+    return None if b is None else b.get(c)
+def f(v, digits=3):
+    if v is None: return "-"
+    return f"{v:.{digits}g}"
+def t(v):
+    if v is None: return "-"
+    return f"{v/1e3:.2f} s" if v >= 1000 else f"{v:.3g} ms"
+def mb(v):
+    return "-" if v is None else f"{v/1e6:.0f} MB" if v >= 1e6 else f"{v/1e3:.0f} kB"
+
+grids = []
+for n in res:
+    g = n.split("/")[1]
+    if g not in grids: grids.append(g)
+
+print("## Field solvers")
+print()
+print("Synthetic problems (`bench/field_synthetic.h`): uniform water (0.05 S/m, 1 cm cells) with")
+print("one insulating 12 x 8 x 8-cell obstacle (12 x 8 in 2D); the field update moves it by one")
+print("cell and re-solves 4 emitters. Wall-clock times of `bench/field_bench` (Google Benchmark),")
+print("one run of `bash bench/report_field.sh <build>`. PFMG-PCG tolerance 1e-10 (the default;")
+print("docs/solver-tolerance.md: R within 1e-6 relative of CHOLMOD on every pair), so PFMG and")
+print("CHOLMOD are compared at the same accuracy in R. The load average during the run was")
+print(f"{open('/proc/loadavg').read().split()[0]} on {__import__('os').cpu_count()} cores at the end.")
+print()
+print("### Automatic solver choice (`field/solver_strategy.h`)")
+print()
+print(strategy)
+print()
+print("### Assembly (rasterising a box obstacle, smooth sub-cell faces)")
+print()
+print("| grid | cells | time |")
+print("|---|---|---|")
+for g in grids:
+    if ms(f"assembly/{g}") is not None:
+        print(f"| {g} | {f(ctr(f'assembly/{g}', 'cells'), 7)} | {t(ms(f'assembly/{g}'))} |")
+print()
+print("### CHOLMOD")
+print()
+print("Setup = symbolic analysis + numeric factorisation (supernodal); analysis = setup - refactor")
+print("(derived); updown = rank-k up/downdate of the simplicial LDL' factor for the one-cell move.")
+print()
+print("| grid | setup | refactor | analysis | updown | solve 1 RHS | solve 4 | solve 8 | nnz(L) | nnz(L) est. | factor memory | est. |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+for g in grids:
+    s, r = ms(f"cholmod_setup/{g}"), ms(f"cholmod_refactor/{g}")
+    if s is None: continue
+    a = None if r is None else max(s - r, 0)
+    print(f"| {g} | {t(s)} | {t(r)} | {t(a)} | {t(ms(f'cholmod_updown/{g}'))} | "
+          f"{t(ms(f'cholmod_solve/{g}/rhs1'))} | {t(ms(f'cholmod_solve/{g}/rhs4'))} | "
+          f"{t(ms(f'cholmod_solve/{g}/rhs8'))} | {f(ctr(f'cholmod_setup/{g}', 'nnz_L'))} | "
+          f"{f(ctr(f'cholmod_setup/{g}', 'nnz_L_est'))} | {mb(ctr(f'cholmod_setup/{g}', 'factor_bytes'))} | "
+          f"{mb(ctr(f'cholmod_setup/{g}', 'factor_bytes_est'))} |")
+print()
+print("### PFMG-PCG (hypre Struct, 1 rank)")
+print()
+print("| grid | setup | iterations / RHS | solve 1 RHS | solve 4 | solve 8 | memory est. | RSS growth in setup |")
+print("|---|---|---|---|---|---|---|---|")
+for g in grids:
+    s = ms(f"pfmg_setup/{g}")
+    if s is None: continue
+    print(f"| {g} | {t(s)} | {f(ctr(f'pfmg_solve/{g}/rhs4', 'iterations_per_rhs'))} | "
+          f"{t(ms(f'pfmg_solve/{g}/rhs1'))} | {t(ms(f'pfmg_solve/{g}/rhs4'))} | "
+          f"{t(ms(f'pfmg_solve/{g}/rhs8'))} | {mb(ctr(f'pfmg_setup/{g}', 'bytes_est'))} | "
+          f"{mb(ctr(f'pfmg_setup/{g}', 'rss_delta_bytes'))} |")
+print()
+print("### Field update: obstacle moves one cell, 4 emitters re-solved")
+print()
+print("| grid | changed cells | CHOLMOD refactor + solve | CHOLMOD updown + solve | PFMG warm | PFMG cold | PFMG warm iterations / RHS | refactor / best incremental |")
+print("|---|---|---|---|---|---|---|---|")
+best = {}
+for g in grids:
+    ref = ms(f"update/{g}/cholmod_refactor")
+    paths = {"CHOLMOD updown": ms(f"update/{g}/cholmod_updown"),
+             "PFMG warm": ms(f"update/{g}/pfmg_warm")}
+    paths = {k: v for k, v in paths.items() if v is not None}
+    if not paths: continue
+    name, fastest = min(paths.items(), key=lambda kv: kv[1])
+    best[g] = (ref, name, fastest)
+    ratio = "-" if ref is None else f"{ref / fastest:.1f}x ({name})"
+    changed = ctr(f"update/{g}/pfmg_warm", "changed_cells")
+    print(f"| {g} | {f(changed, 6)} | {t(ref)} | {t(ms(f'update/{g}/cholmod_updown'))} | "
+          f"{t(ms(f'update/{g}/pfmg_warm'))} | {t(ms(f'update/{g}/pfmg_cold'))} | "
+          f"{f(ctr(f'update/{g}/pfmg_warm', 'iterations_per_rhs'))} | {ratio} |")
+print()
+print("### Goals")
+print()
+print("| goal | measured (same run) | verdict |")
+print("|---|---|---|")
+paths_key = {"CHOLMOD updown": "cholmod_updown", "PFMG warm": "pfmg_warm"}
+def goal(label, g, need):
+    if g not in best or best[g][0] is None:
+        print(f"| {label} | not measured in this run | - |")
+        return
+    ref, name, fastest = best[g]
+    ratio = ref / fastest
+    ref_cpu, fast_cpu = cpu(f"update/{g}/cholmod_refactor"), cpu(f"update/{g}/{paths_key[name]}")
+    cpu_ratio = ref_cpu / fast_cpu
+    verdict = "met" if ratio >= need else "**not met**"
+    print(f"| {label} | wall: {t(ref)} refactor + solve vs {t(fastest)} {name} = {ratio:.1f}x; "
+          f"CPU (all threads): {t(ref_cpu)} vs {t(fast_cpu)} = {cpu_ratio:.1f}x | {verdict} |")
+goal("2D 256^2: incremental update >= 10x faster than refactorisation + solve", "2d_256x256", 10)
+goal("3D 100x50x30 tank: PFMG warm-started >= 50x faster than CHOLMOD refactorisation + solve", "3d_100x50x30", 50)
+PY

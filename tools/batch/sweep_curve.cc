@@ -1,0 +1,70 @@
+#include "tools/batch/sweep_curve.h"
+
+#include <charconv>
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+
+#include "tools/batch/sweep_value.h"
+#include "tools/batch/toml_path.h"
+
+namespace shoal::batch {
+namespace {
+
+bool ParseFinite(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  const auto r = std::from_chars(text.data(), text.data() + text.size(), value);
+  return r.ec == std::errc() && r.ptr == text.data() + text.size() && std::isfinite(value);
+}
+
+int RequireColumn(const ResultsTable& table, const std::string& name, const char* axis,
+                  const SourceLocation& where) {
+  const int c = table.Column(name);
+  if (c >= 0) return c;
+  const std::string nearest = NearestName(name, table.columns);
+  throw InputError(where, fmt::format("sweep.plot.{} = '{}' is not a column of results.csv{}", axis,
+                                      name, nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
+}
+
+}  // namespace
+
+std::vector<CurvePoint> SweepCurve(const ResultsTable& table, const std::string& x,
+                                   const std::string& y, const SourceLocation& where) {
+  const int cx = RequireColumn(table, x, "x", where);
+  const int cy = RequireColumn(table, y, "y", where);
+  const int cs = RequireColumn(table, "status", "status", where);
+  std::map<double, std::vector<double>> groups;
+  for (const auto& row : table.rows) {
+    double xv = 0.0, yv = 0.0;
+    if (row[cs] != "complete" || !ParseFinite(row[cx], xv) || !ParseFinite(row[cy], yv)) continue;
+    groups[xv].push_back(yv);
+  }
+  if (groups.empty()) {
+    throw InputError(where, fmt::format("no complete run has a number in column '{}' to plot", y));
+  }
+  std::vector<CurvePoint> curve;
+  for (const auto& [xv, ys] : groups) {
+    CurvePoint p;
+    p.x = xv;
+    p.count = ys.size();
+    for (double v : ys) p.mean += v;
+    p.mean /= static_cast<double>(ys.size());
+    if (ys.size() > 1) {
+      double sum = 0.0;
+      for (double v : ys) sum += (v - p.mean) * (v - p.mean);
+      p.stddev = std::sqrt(sum / static_cast<double>(ys.size() - 1));
+    }
+    curve.push_back(p);
+  }
+  return curve;
+}
+
+std::string CurveCsv(const std::vector<CurvePoint>& curve, const std::string& x, const std::string& y) {
+  std::string out = fmt::format("{},{}.mean,{}.std,count\n", x, y, y);
+  for (const CurvePoint& p : curve) {
+    out += fmt::format("{},{},{},{}\n", FormatReal(p.x), FormatReal(p.mean), FormatReal(p.stddev), p.count);
+  }
+  return out;
+}
+
+}  // namespace shoal::batch
