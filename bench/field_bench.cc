@@ -10,9 +10,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -111,18 +112,10 @@ field::CholmodSolver& SharedCholmod(const GridCase& g) {
   return *solver;
 }
 
-double RssBytes() {
-  std::ifstream status("/proc/self/status");
-  std::string key;
-  while (status >> key) {
-    if (key == "VmRSS:") {
-      double kb = 0;
-      status >> kb;
-      return kb * 1024;
-    }
-    std::getline(status, key);
-  }
-  return 0;
+/// Bytes currently allocated from the heap (glibc: small-block arena + mmapped blocks).
+double HeapBytes() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks) + static_cast<double>(m.hblkhd);
 }
 
 field::CholmodOptions Cholmod(bool updown) {
@@ -152,13 +145,16 @@ void BM_Assembly(benchmark::State& state, GridCase g) {
 // ---- CHOLMOD: symbolic analysis + numeric factorisation (Setup) -----------------------------
 void BM_CholmodSetup(benchmark::State& state, GridCase g, bool updown) {
   const MovingProblem& p = Problem(g);
-  double nnz = 0, bytes = 0;
+  double nnz = 0, bytes = 0, heap = 0;
   for (auto _ : state) {
+    const double before = HeapBytes();
     field::CholmodSolver solver(Cholmod(updown));
     solver.Setup(p.at[0]);
+    heap = HeapBytes() - before;
     nnz = solver.factor_nonzeros();
     bytes = solver.stats().memory_bytes;
   }
+  state.counters["heap_bytes"] = heap;
   const field::SolverEstimates e = field::EstimateSolverCosts(g.nx, g.ny, g.nz, 4);
   state.counters["nnz_L"] = nnz;
   state.counters["nnz_L_est"] = e.cholmod_factor_nonzeros;
@@ -204,15 +200,15 @@ void BM_CholmodSolve(benchmark::State& state, GridCase g, int n_rhs) {
 void BM_PfmgSetup(benchmark::State& state, GridCase g) {
   const MovingProblem& p = Problem(g);
   { field::PfmgSolver warmup; warmup.Setup(p.at[0]); }  // MPI / hypre start-up, once
-  double rss_delta = 0;
+  double heap = 0;
   for (auto _ : state) {
-    const double before = RssBytes();
+    const double before = HeapBytes();
     field::PfmgSolver solver;
     solver.Setup(p.at[0]);
-    rss_delta = std::max(rss_delta, RssBytes() - before);
+    heap = HeapBytes() - before;  // everything the set-up solver holds
   }
   state.counters["bytes_est"] = field::PfmgSolver::EstimateMemoryBytes(p.at[0].num_cells(), g.nz > 1);
-  state.counters["rss_delta_bytes"] = rss_delta;
+  state.counters["heap_bytes"] = heap;
 }
 
 void BM_PfmgSolve(benchmark::State& state, GridCase g, int n_rhs) {

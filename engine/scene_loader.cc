@@ -222,7 +222,7 @@ void ReadShape(TomlTable& body, const std::string& path, ShapeSpec& shape) {
   shape.parts = {p};
 }
 
-void ReadMotion(TomlTable& body, const std::string& path, BodySpec& b) {
+void ReadMotion(TomlTable& body, const std::string& path, double duration, BodySpec& b) {
   MotionSpec& m = b.motion;
   auto t = body.Table("motion", path + ".motion", &m.loc);
   if (!t) return;
@@ -284,12 +284,26 @@ void ReadMotion(TomlTable& body, const std::string& path, BodySpec& b) {
     case MotionType::kForce:
       m.force = t->Vec3("force", m.force, Range{-1e6, 1e6}, "N");
       m.torque = t->Vec3("torque", m.torque, Range{-1e6, 1e6}, "N m");
+      m.force_in_body_frame = t->Bool("force_in_body_frame", m.force_in_body_frame);
       break;
   }
+  const bool timed = m.kind != MotionType::kStatic && m.kind != MotionType::kWaypoints;
+  const bool actuated = m.kind == MotionType::kVelocitySetpoint || m.kind == MotionType::kForce;
+  if (timed) m.start_time = t->Number("start_time", m.start_time, Range{0.0, duration}, "s");
+  if (actuated && t->Has("stop_time"))
+    m.stop_time = t->Number("stop_time", duration, Range{m.start_time, 1e6, true, false}, "s");
   t->RejectUnknownKeys();
+  const bool dynamic = m.kind == MotionType::kStatic || actuated;
+  if (!dynamic && b.velocity != Eigen::Vector3d::Zero())
+    throw body.Error("velocity", "a scripted (" + std::string(ToString(m.kind)) +
+                                     ") body follows its path; remove the initial velocity");
 }
 
-BodySpec ReadBody(TomlTable& parent, const toml::table& table, BodyKind kind, size_t index) {
+BodySpec ReadBody(TomlTable& parent,
+                  const toml::table& table,
+                  BodyKind kind,
+                  size_t index,
+                  double duration) {
   BodySpec b;
   b.kind = kind;
   const std::string section = std::string(ToString(kind));
@@ -303,6 +317,7 @@ BodySpec ReadBody(TomlTable& parent, const toml::table& table, BodyKind kind, si
   b.name = t.RequiredString("name");
   b.position = t.Vec3("position", b.position, kCoordinate, "m");
   b.orientation_deg = t.Vec3("orientation_deg", b.orientation_deg, kAngle, "deg");
+  b.velocity = t.Vec3("velocity", b.velocity, kSpeed, "m/s");
   ReadShape(t, path, b.shape);
   const auto sigma = t.NumberOrWord("conductivity", "insulating", std::nullopt,
                                     kBodyConductivity, "S/m");
@@ -315,7 +330,7 @@ BodySpec ReadBody(TomlTable& parent, const toml::table& table, BodyKind kind, si
   b.angular_damping = t.Number("angular_damping", b.angular_damping, Range{0, 1e6}, "N m s/rad");
   b.buoyancy = t.Number("buoyancy", b.buoyancy, Range{0, 10}, "");
   b.present = t.Bool("present", b.present);
-  ReadMotion(t, path, b);
+  ReadMotion(t, path, duration, b);
   t.RejectUnknownKeys();
   return b;
 }
@@ -819,10 +834,10 @@ SceneSpec ParseScene(std::string_view text,
 
   const auto auvs = top.TableArray("auv");
   for (size_t i = 0; i < auvs.size(); ++i)
-    spec.bodies.push_back(ReadBody(top, *auvs[i], BodyKind::kAuv, i));
+    spec.bodies.push_back(ReadBody(top, *auvs[i], BodyKind::kAuv, i, spec.simulation.duration));
   const auto obstacles = top.TableArray("obstacle");
   for (size_t i = 0; i < obstacles.size(); ++i)
-    spec.bodies.push_back(ReadBody(top, *obstacles[i], BodyKind::kObstacle, i));
+    spec.bodies.push_back(ReadBody(top, *obstacles[i], BodyKind::kObstacle, i, spec.simulation.duration));
   const auto devices = top.TableArray("device");
   for (size_t i = 0; i < devices.size(); ++i)
     spec.devices.push_back(ReadDevice(top, *devices[i], i));

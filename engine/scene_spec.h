@@ -179,9 +179,15 @@ struct MotionSpec {
   // kVelocitySetpoint
   double gain = 5.0;       ///< [1/s] > 0, tracking rate
   double max_force = 0.0;  ///< [N] >= 0; 0 = unlimited
-  // kForce (world frame)
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< [N]
-  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< [N m]
+  // kForce
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();   ///< [N] world frame (or body, see below)
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();  ///< [N m] same frame as force
+  bool force_in_body_frame = false;                  ///< kForce: force/torque given in B
+  /// [s] kConstantVelocity, kCircle, kVelocitySetpoint, kForce: the motion starts here
+  /// (before it the body holds its initial pose, or no actuation acts). [0, duration]
+  double start_time = 0.0;
+  /// [s] kVelocitySetpoint, kForce: actuation ends (nullopt: never). > start_time.
+  std::optional<double> stop_time;
   KeyLocations loc;
   bool operator==(const MotionSpec&) const = default;
 };
@@ -196,6 +202,9 @@ struct BodySpec {
   ShapeSpec shape;   ///< required
   Eigen::Vector3d position{0.0, 0.0, 0.0};        ///< [m] world frame, initial
   Eigen::Vector3d orientation_deg{0.0, 0.0, 0.0};  ///< [deg] roll, pitch, yaw, initial
+  /// [m/s] initial world-frame velocity of a dynamic body (kStatic, kVelocitySetpoint,
+  /// kForce); each component within [-10, 10].
+  Eigen::Vector3d velocity{0.0, 0.0, 0.0};
   /// Electrical: insulating (dielectric; the field treats it as sigma = 0) or conducting.
   bool insulating = true;
   double conductivity = 0.0;  ///< [S/m] when !insulating, (0, 1e8]

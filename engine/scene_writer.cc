@@ -101,9 +101,13 @@ void WriteMotion(std::ostream& o, const std::string& section, const MotionSpec& 
         << "\nmax_force = " << Num(m.max_force) << "\n";
       break;
     case MotionType::kForce:
-      o << "force = " << Vec(m.force) << "\ntorque = " << Vec(m.torque) << "\n";
+      o << "force = " << Vec(m.force) << "\ntorque = " << Vec(m.torque)
+        << "\nforce_in_body_frame = " << Bool(m.force_in_body_frame) << "\n";
       break;
   }
+  if (m.kind != MotionType::kStatic && m.kind != MotionType::kWaypoints)
+    o << "start_time = " << Num(m.start_time) << "\n";
+  if (m.stop_time) o << "stop_time = " << Num(*m.stop_time) << "\n";
 }
 
 void WriteBody(std::ostream& o, const BodySpec& b) {
@@ -113,6 +117,7 @@ void WriteBody(std::ostream& o, const BodySpec& b) {
   o << "shape = " << Shape(b.shape) << "\n";
   o << "position = " << Vec(b.position) << "\n";
   o << "orientation_deg = " << Vec(b.orientation_deg) << "\n";
+  o << "velocity = " << Vec(b.velocity) << "\n";
   o << "conductivity = " << (b.insulating ? std::string("\"insulating\"") : Num(b.conductivity))
     << "\n";
   o << "mass = " << Auto(b.mass) << "\n";

@@ -360,6 +360,7 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
             arith += fw * sigma_water;
             inv_harm += fw / sigma_water;
             for (size_t k = 0; k < fv.conductor.size(); ++k) {
+              if (materials[list[k]].insulator || fv.conductor[k] == 0) continue;
               const double f = fv.conductor[k] / rest;
               const double s = materials[list[k]].sigma;
               arith += f * s;

@@ -58,6 +58,30 @@ void EnsureRuntime() {
 constexpr int kOffsets[7][3] = {{0, 0, 0},  {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
                                 {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
 
+/// Throws InputError if the system's arrays do not match its grid or the ground is unusable.
+void CheckSystem(const FaceSystem& s) {
+  if (s.nx < 1 || s.ny < 1 || s.nz < 1) {
+    std::ostringstream m;
+    m << "field grid " << s.nx << "x" << s.ny << "x" << s.nz << ": every axis needs >= 1 cell";
+    throw InputError(m.str());
+  }
+  const long n = long{s.nx} * s.ny * s.nz;
+  const bool three_d = s.nz > 1;
+  if (static_cast<long>(s.active.size()) != n ||
+      static_cast<long>(s.gx.size()) != long{s.nx + 1} * s.ny * s.nz ||
+      static_cast<long>(s.gy.size()) != long{s.nx} * (s.ny + 1) * s.nz ||
+      static_cast<long>(s.gz.size()) != (three_d ? long{s.nx} * s.ny * (s.nz + 1) : 0L)) {
+    throw InputError("FaceSystem: array sizes do not match the grid dimensions");
+  }
+  if (s.ground_cell < 0 || s.ground_cell >= n || !s.active[s.ground_cell] ||
+      !(s.ground_conductance > 0)) {
+    std::ostringstream m;
+    m << "FaceSystem: ground cell " << s.ground_cell << " with g0 = " << s.ground_conductance
+      << " S; must be an active cell with g0 > 0";
+    throw InputError(m.str());
+  }
+}
+
 }  // namespace
 
 void PfmgOptions::Validate() const {
@@ -125,28 +149,9 @@ double PfmgSolver::EstimateMemoryBytes(long num_cells, bool three_d) {
 void PfmgSolver::Setup(const FaceSystem& system) {
   const auto start = Clock::now();
   EnsureRuntime();
-  if (system.nx < 1 || system.ny < 1 || system.nz < 1) {
-    std::ostringstream m;
-    m << "field grid " << system.nx << "x" << system.ny << "x" << system.nz
-      << ": every axis needs >= 1 cell";
-    throw InputError(m.str());
-  }
+  CheckSystem(system);
   const long n = system.num_cells();
   const bool three_d = system.nz > 1;
-  if (static_cast<long>(system.active.size()) != n ||
-      static_cast<long>(system.gx.size()) != long{system.nx + 1} * system.ny * system.nz ||
-      static_cast<long>(system.gy.size()) != long{system.nx} * (system.ny + 1) * system.nz ||
-      static_cast<long>(system.gz.size()) !=
-          (three_d ? long{system.nx} * system.ny * (system.nz + 1) : 0L)) {
-    throw InputError("FaceSystem: array sizes do not match the grid dimensions");
-  }
-  if (system.ground_cell < 0 || system.ground_cell >= n || !system.active[system.ground_cell] ||
-      !(system.ground_conductance > 0)) {
-    std::ostringstream m;
-    m << "FaceSystem: ground cell " << system.ground_cell << " with g0 = "
-      << system.ground_conductance << " S; must be an active cell with g0 > 0";
-    throw InputError(m.str());
-  }
 
   nx_ = system.nx;
   ny_ = system.ny;
@@ -269,12 +274,8 @@ void PfmgSolver::Update(const FaceSystem& system, const std::vector<int>& change
     return;
   }
   const auto start = Clock::now();
+  CheckSystem(system);
   const long n = system.num_cells();
-  if (static_cast<long>(system.active.size()) != n || system.ground_cell < 0 ||
-      system.ground_cell >= n || !system.active[system.ground_cell] ||
-      !(system.ground_conductance > 0)) {
-    throw InputError("FaceSystem update: active mask or ground cell invalid for the grid");
-  }
   Hypre& h = *hypre_;
   for (int c : changed_cells) {
     if (c < 0 || c >= n) {
@@ -423,16 +424,16 @@ void PfmgSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
     last_iterations_ = iterations;
     stats_.iterations += iterations;
     stats_.final_relative_residual = relative_residual;
-    if (!finite || (flag & HYPRE_ERROR_CONV) != 0) {
+    if (!finite || flag != 0) {
       std::ostringstream m;
       m << "PFMG-PCG did not converge on right-hand side " << col << " of " << b.cols()
         << ": " << iterations << " iterations, relative residual " << relative_residual
-        << " > tolerance " << options_.relative_tolerance
-        << "; raise pfmg.max_iterations, loosen pfmg.relative_tolerance, or use the direct "
+        << " > tolerance " << options_.relative_tolerance;
+      if ((flag & ~HYPRE_ERROR_CONV) != 0) m << " (hypre error flag " << flag << ")";
+      m << "; raise pfmg.max_iterations, loosen pfmg.relative_tolerance, or use the direct "
            "solver (--solver cholmod)";
       throw NumericalError(m.str());
     }
-    SHOAL_CHECK(flag == 0) << "HYPRE_StructPCGSolve returned hypre error flag " << flag;
     for (long c = 0; c < n; ++c) (*x)(c, col) = active_[c] ? vector_values_[c] : 0.0;
     stats_.solves += 1;
   }

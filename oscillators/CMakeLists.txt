@@ -6,6 +6,8 @@ add_library(shoal_oscillators
   clocked_network.cc
   dac.cc
   delayed.cc
+  internal/lane_kernel_avx2.cc
+  internal/lane_kernel_baseline.cc
   device.cc
   lyapunov.cc
   map.cc
@@ -22,3 +24,10 @@ add_library(shoal_oscillators
 )
 target_include_directories(shoal_oscillators PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shoal_oscillators PUBLIC shoal_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+# The bifurcation kernel is also built for AVX2 (without FMA, so it rounds exactly like the
+# baseline build) and chosen at run time with __builtin_cpu_supports.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(internal/lane_kernel_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mno-fma")
+  set_source_files_properties(internal/lane_kernel_baseline.cc PROPERTIES
+    COMPILE_DEFINITIONS SHOAL_OSC_HAVE_AVX2_KERNEL)
+endif()

@@ -6,12 +6,12 @@
 #include <fmt/format.h>
 
 #include "common/random.h"
+#include "oscillators/internal/lane_kernel.h"
 #include "oscillators/internal/validate.h"
 
 namespace shoal::osc {
 
 namespace {
-constexpr int kLanes = 16;  // items advanced together by the batched kernel
 constexpr int64_t kMaxSamples = int64_t{1} << 30;
 
 double ValueAt(const BifurcationSpec& s, int k) {
@@ -70,90 +70,13 @@ struct Block {
   int count = 0;     // lanes
 };
 
-struct Lanes {
-  int m = 0, n = 0;  // devices, lanes
-  std::vector<double> alpha, g, x, p1, p2, xn;  // [j * n + l]
-  std::vector<double> k3, k4, sum;              // [l]
-  std::vector<int64_t> diverged;                // [l], -1 = bounded
-};
-
-// One synchronous step of every lane; eq:coupl121 with delayed terms, same operation order as
-// network.cc's Step so both paths give identical bits.
-template <MapKind kMap, bool kSelf>
-bool LaneStep(Lanes& L, double threshold) {
-  const int n = L.n, m = L.m;
-  double* __restrict sum = L.sum.data();
-  const double* __restrict g = L.g.data();
-  const double* __restrict x = L.x.data();
-  const double* __restrict p1 = L.p1.data();
-  const double* __restrict p2 = L.p2.data();
-  const double* __restrict alpha = L.alpha.data();
-  const double* __restrict k3 = L.k3.data();
-  const double* __restrict k4 = L.k4.data();
-  double* __restrict xn = L.xn.data();
-  for (int l = 0; l < n; ++l) sum[l] = 0.0;
-  if (m == 1) {
-    for (int l = 0; l < n; ++l) sum[l] = g[l] * x[l];
-  } else {
-    for (int j = 0; j < m; ++j) {
-      for (int l = 0; l < n; ++l) sum[l] += g[j * n + l] * x[j * n + l];
-    }
-  }
-  int bad = 0;
-  for (int j = 0; j < m; ++j) {
-#pragma omp simd reduction(| : bad)
-    for (int l = 0; l < n; ++l) {
-      const int q = j * n + l;
-      const double c = (kSelf || m == 1) ? sum[l] : sum[l] - g[q] * x[q];
-      double v = EvalMap(kMap, alpha[q], x[q]) + c;
-      v += k3[l] * p1[q];
-      v += k4[l] * p2[q];
-      xn[q] = v;
-      bad |= !(std::fabs(v) <= threshold);
-    }
-  }
-  return bad != 0;
-}
-
-template <MapKind kMap, bool kSelf>
-void RunLanes(const BifurcationSpec& s, Lanes& L, const Block& b, BifurcationResult& r) {
-  const double threshold = s.base.divergence_threshold;
-  const int64_t last = s.transient + s.record - 1;  // index of the last recorded state
-  const int n = L.n, m = L.m;
-  for (int64_t step = 0;; ++step) {
-    if (step >= s.transient) {  // record x_step of the chosen device
-      const int64_t r_idx = step - s.transient;
-      for (int l = 0; l < n; ++l) {
-        if (L.diverged[l] < 0) {
-          r.samples[(b.first + l) * static_cast<size_t>(s.record) + r_idx] = L.x[s.device * n + l];
-        }
-      }
-    }
-    if (step == last) break;
-    if (LaneStep<kMap, kSelf>(L, threshold)) {
-      for (int l = 0; l < n; ++l) {
-        bool ok = true;
-        for (int j = 0; j < m; ++j) ok = ok && std::fabs(L.xn[j * n + l]) <= threshold;
-        if (!ok && L.diverged[l] < 0) L.diverged[l] = step + 1;
-        if (L.diverged[l] >= 0) {  // frozen at 0 (a fixed point): stays finite, never recorded
-          for (int j = 0; j < m; ++j) L.xn[j * n + l] = L.x[j * n + l] = L.p1[j * n + l] = 0.0;
-        }
-      }
-    }
-    std::swap(L.p2, L.p1);
-    std::swap(L.p1, L.x);
-    std::swap(L.x, L.xn);
-  }
-  for (int l = 0; l < n; ++l) {
-    if (L.diverged[l] >= 0) r.outcome[b.first + l] = {RunStatus::kDiverged, L.diverged[l]};
-  }
-}
+// Lanes per block: long inner loops for single maps, cache-sized blocks for networks.
+int LanesFor(int m) { return m == 1 ? 128 : 32; }
 
 void RunBatched(const BifurcationSpec& s, const Block& b, BifurcationResult& r) {
-  Lanes L;
+  internal::Lanes L;
   L.n = b.count;
-  bool self = true;
-  MapKind map = s.base.map;
+  bool self = true, delay = false, coupled = false;
   for (int l = 0; l < b.count; ++l) {
     const size_t item = b.first + static_cast<size_t>(l);
     const int k = static_cast<int>(item / static_cast<size_t>(s.attempts));
@@ -163,10 +86,10 @@ void RunBatched(const BifurcationSpec& s, const Block& b, BifurcationResult& r) 
     if (l == 0) {
       L.m = m;
       const size_t size = static_cast<size_t>(m) * static_cast<size_t>(b.count);
-      for (auto* v : {&L.alpha, &L.g, &L.x, &L.p1, &L.p2, &L.xn}) v->assign(size, 0.0);
+      for (auto* v : {&L.alpha, &L.g, &L.x, &L.p1, &L.p2}) v->assign(size, 0.0);
       for (auto* v : {&L.k3, &L.k4, &L.sum}) v->assign(static_cast<size_t>(b.count), 0.0);
       L.diverged.assign(static_cast<size_t>(b.count), -1);
-      self = m == 1 || model.spec().include_self || model.spec().coupling == CouplingKind::kNone;
+      self = m == 1 || model.spec().include_self;
     }
     const std::vector<double> g = BatchGains(model);
     const Eigen::VectorXd x0 = ItemInitial(s, k, a, m);
@@ -174,21 +97,25 @@ void RunBatched(const BifurcationSpec& s, const Block& b, BifurcationResult& r) 
       const size_t q = static_cast<size_t>(j * b.count + l);
       L.alpha[q] = model.alpha(j);
       L.g[q] = g[static_cast<size_t>(j)];
+      coupled = coupled || L.g[q] != 0.0;
       L.x[q] = L.p1[q] = L.p2[q] = x0[j];  // history x_{-1} = x_{-2} = x_0
     }
     L.k3[static_cast<size_t>(l)] = model.spec().k3;
     L.k4[static_cast<size_t>(l)] = model.spec().k4;
+    delay = delay || model.spec().k3 != 0.0 || model.spec().k4 != 0.0;
   }
-  switch (map) {
-    case MapKind::kTransformed:
-      return self ? RunLanes<MapKind::kTransformed, true>(s, L, b, r)
-                  : RunLanes<MapKind::kTransformed, false>(s, L, b, r);
-    case MapKind::kLogistic:
-      return self ? RunLanes<MapKind::kLogistic, true>(s, L, b, r)
-                  : RunLanes<MapKind::kLogistic, false>(s, L, b, r);
-    case MapKind::kStrayAlpha:
-      return self ? RunLanes<MapKind::kStrayAlpha, true>(s, L, b, r)
-                  : RunLanes<MapKind::kStrayAlpha, false>(s, L, b, r);
+  internal::LaneRecord rec;
+  rec.transient = s.transient;
+  rec.record = s.record;
+  rec.device = s.device;
+  rec.threshold = s.base.divergence_threshold;
+  rec.out = r.samples.data() + b.first * static_cast<size_t>(s.record);
+  internal::RunLanes(s.base.map, self, delay, coupled, L, rec);
+  for (int l = 0; l < b.count; ++l) {
+    const int64_t d = L.diverged[static_cast<size_t>(l)];
+    if (d < 0) continue;
+    r.outcome[b.first + static_cast<size_t>(l)] = {RunStatus::kDiverged, d};
+    for (int q = 0; q < s.record; ++q) rec.out[static_cast<size_t>(l) * s.record + q] = 0.0;
   }
 }
 
@@ -235,8 +162,12 @@ void BifurcationSpec::Validate(std::string_view where) const {
   for (int k = 0; k < num_values; ++k) {
     NetworkSpec n = base;
     SetParameter(n, parameter, ValueAt(*this, k));
-    n.Validate(fmt::format("{}.base[{} = {}]", where, ToString(parameter), ValueAt(*this, k)));
-    internal::CheckIntRange(where, "device", device, 0, n.num_devices - 1);
+    if (!n.IsValid()) {  // format the location only on failure (this loop runs per value)
+      n.Validate(fmt::format("{}.base[{} = {}]", where, ToString(parameter), ValueAt(*this, k)));
+    }
+    if (device < 0 || device >= n.num_devices) {
+      internal::CheckIntRange(where, "device", device, 0, n.num_devices - 1);
+    }
   }
 }
 
@@ -259,7 +190,7 @@ BifurcationResult ComputeBifurcation(const BifurcationSpec& spec) {
     NetworkSpec n = spec.base;
     SetParameter(n, spec.parameter, ValueAt(spec, k));
     const bool fast = Batchable(n);
-    size_t end = i + (fast ? kLanes : 1);
+    size_t end = i + static_cast<size_t>(fast ? LanesFor(n.num_devices) : 1);
     if (m_varies) end = std::min(end, static_cast<size_t>(k + 1) * static_cast<size_t>(spec.attempts));
     end = std::min(end, items);
     blocks.push_back({i, static_cast<int>(end - i)});

@@ -34,24 +34,27 @@ Image RenderBifurcationPlot(Renderer& renderer, const std::vector<double>& p,
   const double top = st.title_px * (o.frame.subtitle.empty() ? 2.4 : 3.4);
   internal::Frame f{st.tick_px * 6.5 + 10, top, o.frame.width - st.tick_px * 1.5,
                     o.frame.height - st.tick_px * 4.4, plo, phi, xlo, xhi};
-  const double area = (f.x1 - f.x0) * (f.y1 - f.y0);
+  // Alpha blending of n points of opacity a over the background gives coverage 1 - (1 - a)^n
+  // (Porter & Duff "over", applied n times); computing it from per-pixel counts is exact,
+  // order-independent and fast for millions of points.
+  const int w = static_cast<int>(std::lround(f.x1 - f.x0)), h = static_cast<int>(std::lround(f.y1 - f.y0));
+  const double area = static_cast<double>(w) * h;
   const double alpha = o.point_alpha > 0 ? std::min(o.point_alpha, 1.0)
                                          : std::clamp(area / static_cast<double>(count), 0.02, 0.9);
-  // Points in chunks so that the vertex buffer stays moderate for millions of points.
-  constexpr size_t kChunk = 1 << 18;
-  std::vector<float> xy;
-  xy.reserve(2 * std::min(count, kChunk));
-  const Color col = o.color.WithAlpha(static_cast<float>(alpha));
+  std::vector<uint32_t> counts(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
   for (size_t i = 0; i < p.size(); ++i) {
     if (!std::isfinite(p[i]) || !std::isfinite(x[i])) continue;
-    xy.push_back(static_cast<float>(f.X(p[i])));
-    xy.push_back(static_cast<float>(f.Y(x[i])));
-    if (xy.size() >= 2 * kChunk) {
-      c.Points(xy, 1.0, col);
-      xy.clear();
-    }
+    const double px = (p[i] - plo) / (phi - plo) * w, py = (xhi - x[i]) / (xhi - xlo) * h;
+    const int ix = std::clamp(static_cast<int>(px), 0, w - 1), iy = std::clamp(static_cast<int>(py), 0, h - 1);
+    ++counts[static_cast<size_t>(iy) * static_cast<size_t>(w) + static_cast<size_t>(ix)];
   }
-  if (!xy.empty()) c.Points(xy, 1.0, col);
+  std::vector<uint8_t> cover(counts.size());
+  const double log_keep = std::log1p(-std::min(alpha, 1.0 - 1e-12));
+  for (size_t i = 0; i < counts.size(); ++i) {
+    const double a = counts[i] == 0 ? 0.0 : 1.0 - std::exp(log_keep * counts[i]);
+    cover[i] = static_cast<uint8_t>(std::lround(255.0 * a));
+  }
+  c.AlphaImage(f.x0, f.y0, f.x0 + w, f.y0 + h, w, h, cover, o.color.WithAlpha(1.0f));
   // Axes over the points; cover overflow outside the frame.
   internal::DrawAxes(c, f, st, o.parameter_label, o.state_label, false);
   internal::DrawTitle(c, st, o.frame.title, o.frame.subtitle);

@@ -23,7 +23,9 @@ struct BifurcationPlotOptions {
   Color color = Color::Hex(0x08306b);
 };
 
-/// Renders points (parameter[i], state[i]) as 1-px points. Non-finite pairs are skipped.
+/// Renders points (parameter[i], state[i]) as 1-px points, each blended with opacity
+/// point_alpha (a pixel hit n times gets coverage 1 - (1 - alpha)^n, exactly what blending
+/// n points gives). Non-finite pairs are skipped.
 /// Throws InputError when the lengths differ or no finite point remains.
 Image RenderBifurcationPlot(Renderer& renderer, const std::vector<double>& parameter,
                             const std::vector<double>& state,

@@ -444,6 +444,36 @@ void Canvas::ColormappedImage(double x0, double y0, double x1, double y1, int nx
   glActiveTexture(GL_TEXTURE0);
 }
 
+void Canvas::AlphaImage(double x0, double y0, double x1, double y1, int w, int h,
+                        const std::vector<uint8_t>& alpha, Color c) {
+  SHOAL_CHECK(w > 0 && h > 0 && alpha.size() == static_cast<size_t>(w) * static_cast<size_t>(h))
+      << "alpha image " << w << "x" << h << " with " << alpha.size() << " values";
+  Flush();
+  auto& gpu = *renderer_.gpu_;
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, gpu.mask_tex);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, w, h, 0, GL_RED, GL_UNSIGNED_BYTE, alpha.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glUseProgram(gpu.prog_text);
+  glUniform2f(glGetUniformLocation(gpu.prog_text, "u_size"), static_cast<float>(width_),
+              static_cast<float>(height_));
+  glUniform1i(glGetUniformLocation(gpu.prog_text, "u_atlas"), 0);
+  const float X0 = static_cast<float>(x0), X1 = static_cast<float>(x1);
+  const float Y0 = static_cast<float>(y0), Y1 = static_cast<float>(y1);
+  const float q[] = {X0, Y0, 0, 0, c.r, c.g, c.b, c.a, X1, Y0, 1, 0, c.r, c.g, c.b, c.a,
+                     X1, Y1, 1, 1, c.r, c.g, c.b, c.a, X0, Y0, 0, 0, c.r, c.g, c.b, c.a,
+                     X1, Y1, 1, 1, c.r, c.g, c.b, c.a, X0, Y1, 0, 1, c.r, c.g, c.b, c.a};
+  glBindVertexArray(gpu.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, gpu.vbo);
+  glBufferData(GL_ARRAY_BUFFER, sizeof(q), q, GL_STREAM_DRAW);
+  glDrawArrays(GL_TRIANGLES, 0, 6);
+  // The atlas must be re-bound before the next text batch.
+  gpu.atlas_generation = ~uint64_t{0};
+}
+
 void Canvas::ClearDepth() {
   Flush();
   glClear(GL_DEPTH_BUFFER_BIT);

@@ -106,6 +106,11 @@ class Canvas {
   void ColormappedImage(double x0, double y0, double x1, double y1, int nx, int ny,
                         const std::vector<float>& t, ColormapKind cmap, bool smooth, Color mask);
 
+  /// A coverage image filling [x0, x1] x [y0, y1] px: w x h alpha values (0..255, row 0 at the
+  /// top) painted in colour `c` (its alpha multiplies), one texel per cell, no filtering.
+  void AlphaImage(double x0, double y0, double x1, double y1, int w, int h,
+                  const std::vector<uint8_t>& alpha, Color c);
+
   // ---- 3D ----
   /// Clears the depth buffer (start of a 3D view).
   void ClearDepth();

@@ -141,6 +141,7 @@ FieldMapLayout ComputeFieldMapLayout(const ScalarField2D& f, const FieldMapOptio
   L.u1 = f.x1();
   L.v1 = f.y1();
   L.font_px = s.tick_px;
+  L.title_px = s.title_px;
   const double left = o.axes ? s.tick_px * 5.0 : s.tick_px;
   const double right = s.tick_px * 9.5;  // colour bar, its labels and its title
   const double top = s.title_px * (o.subtitle.empty() ? 2.6 : 3.6);

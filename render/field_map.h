@@ -44,7 +44,8 @@ struct FieldMapLayout {
   double bar_x0, bar_y0, bar_x1, bar_y1;      ///< the colour bar
   double u0, v0, u1, v1;                      ///< world extent shown [m]
   double title_y;                             ///< top of the title
-  int font_px;                                ///< tick-label font size
+  int font_px;                                ///< tick-label font size [px]
+  int title_px;                               ///< title font size [px]
   /// Pixel position of the world point (u, v) [m].
   Vec2 ToPixel(double u, double v) const;
 };

@@ -50,7 +50,7 @@ Image RenderSweepPlot(Renderer& renderer, const std::vector<SweepSeries>& series
     if (o.connect) internal::DrawSeriesLine(c, f, s.x, s.mean, st.line_w, color.WithAlpha(0.8f));
     for (size_t i = 0; i < s.x.size(); ++i) {
       if (!std::isfinite(s.x[i]) || !std::isfinite(s.mean[i])) continue;
-      const double px = f.X(s.x[i]);
+      const double px = std::round(f.X(s.x[i]) - 0.5) + 0.5;  // crisp 1-px bars
       const double ya = f.Y(s.mean[i] - s.stddev[i]), yb = f.Y(s.mean[i] + s.stddev[i]);
       c.Line({px, ya}, {px, yb}, st.line_w, color);
       c.Line({px - cap, ya}, {px + cap, ya}, st.line_w, color);

@@ -384,12 +384,14 @@ void TomlTable::RejectUnknownKeys() const {
   }
   if (first == nullptr) return;
   std::vector<std::string> known(known_->begin(), known_->end());
-  std::string message = "unknown key '" + std::string(first->str()) + "' in " +
-                        (path_.empty()                              ? std::string("the top level")
-                         : path_.find('\'') != std::string::npos ? path_
-                                                                 : "[" + path_ + "]");
+  std::string where = "[" + path_ + "]";
+  if (path_.empty()) where = "the top level";
+  if (path_.find('\'') != std::string::npos) where = path_;  // "device 'D1'"
+  std::string message = "unknown key '" + std::string(first->str()) + "' in " + where;
   if (std::string best = ClosestMatch(first->str(), known); !best.empty())
     message += "; did you mean '" + best + "'?";
+  else
+    message += ".";
   std::string list;
   for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
   message += " Known keys: " + list + ".";

@@ -10,9 +10,10 @@ namespace shoal::render::internal {
 Style Style::ForSize(int width, int height) {
   const double k = std::min(height / 768.0, width / 1024.0);
   Style s;
-  s.tick_px = std::clamp(static_cast<int>(std::lround(15 * k)), 9, 60);
-  s.label_px = std::clamp(static_cast<int>(std::lround(17 * k)), 10, 68);
-  s.title_px = std::clamp(static_cast<int>(std::lround(20 * k)), 11, 80);
+  // Small pictures keep legible text: at least 11 / 12 / 13 px.
+  s.tick_px = std::clamp(static_cast<int>(std::lround(15 * k)), 11, 60);
+  s.label_px = std::clamp(static_cast<int>(std::lround(17 * k)), 12, 68);
+  s.title_px = std::clamp(static_cast<int>(std::lround(20 * k)), 13, 80);
   s.line_w = std::max(1.0, 1.5 * k);
   s.frame_w = std::max(1.0, 1.2 * k);
   return s;

@@ -182,6 +182,7 @@ void GpuState::Init(int requested_samples) {
   }
   glGenTextures(1, &atlas_tex);
   glGenTextures(1, &data_tex);
+  glGenTextures(1, &mask_tex);
 
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
@@ -239,6 +240,7 @@ void GpuState::Destroy() {
   glDeleteTextures(2, cmap_tex);
   glDeleteTextures(1, &atlas_tex);
   glDeleteTextures(1, &data_tex);
+  glDeleteTextures(1, &mask_tex);
   glDeleteBuffers(1, &vbo);
   glDeleteBuffers(1, &mesh_vbo);
   glDeleteVertexArrays(1, &vao);

@@ -17,7 +17,8 @@ set(SHOAL_FIELD_TEST_SOURCES
   internal/neumann_box_green_test.cc
   internal/neumann_box_green.cc
 )
-shoal_add_test(shoal_field_tests SOURCES ${SHOAL_FIELD_TEST_SOURCES} LIBS shoal_field)
+shoal_add_test(shoal_field_tests SOURCES ${SHOAL_FIELD_TEST_SOURCES}
+  LIBS shoal_field OpenMP::OpenMP_CXX)
 
 set(SHOAL_FIELD_ACCURACY_TEST_SOURCES
   point_source_test.cc

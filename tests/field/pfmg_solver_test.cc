@@ -288,5 +288,27 @@ TEST(PfmgSolver, RightHandSideOfWrongSizeThrowsInputError) {
   EXPECT_THROW(solver.Solve(Eigen::MatrixXd::Ones(10, 1), &x), InputError);
 }
 
+TEST(PfmgSolver, UpdateWithTruncatedFaceArrayThrowsInputError) {
+  const FaceSystem s = UniformWithBlock(8, 8, 8, Block{{2, 2, 2}, {3, 3, 3}});
+  PfmgSolver solver;
+  solver.Setup(s);
+  FaceSystem bad = s;
+  bad.gy.pop_back();
+  EXPECT_THROW(solver.Update(bad, {0}), InputError);
+}
+
+TEST(PfmgSolver, UpdateToAnotherGridSizeRunsSetupAndSolvesIt) {
+  PfmgSolver solver;
+  solver.Setup(UniformWithBlock(8, 8, 8, Block{{2, 2, 2}, {3, 3, 3}}));
+  const FaceSystem other = UniformWithBlock(10, 6, 4, Block{{2, 2, 1}, {3, 3, 2}});
+  solver.Update(other, {});
+  const Eigen::MatrixXd b = Dipoles(other, {{0, other.CellIndex(9, 5, 3)}});
+  Eigen::MatrixXd x;
+  solver.Solve(b, &x);
+  const Eigen::MatrixXd a = DenseOperator(other);
+  EXPECT_EQ(solver.stats().setups, 2);
+  EXPECT_LT(MaxRelativeColumnError(x, a.llt().solve(b)), 1.01 * Condition(a) * kTolerance);
+}
+
 }  // namespace
 }  // namespace shoal::field

@@ -1,0 +1,98 @@
+// Reciprocity (R_ij = R_ji), ground independence and thread-count determinism of the
+// transfer matrix, with obstacles of every kind in the tank.
+
+#include <Eigen/Geometry>
+#include <omp.h>
+
+#include <gtest/gtest.h>
+
+#include "field/field_solver.h"
+#include "tests/field/internal/field_test_util.h"
+
+namespace shoal::field {
+namespace {
+
+using testing::Pair;
+
+std::vector<Shape> Obstacles() {
+  std::vector<Shape> s;
+  s.push_back(testing::Sphere("rock", {0.12, 0.07, 0.05}, 0.025, 0.0));
+  s.push_back(testing::Box("hull", {0.2, 0.1, 0.06}, {0.03, 0.015, 0.02}, 50.0,
+                           Eigen::AngleAxisd(0.6, Eigen::Vector3d(0.2, 0.5, 1).normalized())
+                               .toRotationMatrix()));
+  Shape capsule = testing::Sphere("auv", {0.08, 0.12, 0.07}, 0.012, 0.01);
+  capsule.kind = ShapeKind::kCapsule;
+  capsule.half_length = 0.03;
+  capsule.R_WB = Eigen::AngleAxisd(1.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  s.push_back(capsule);
+  return s;
+}
+
+std::vector<ElectrodePair> Dipoles() {
+  return {Pair("A", {0.031, 0.043, 0.052}, {0.061, 0.047, 0.048}),
+          Pair("B", {0.253, 0.083, 0.071}, {0.262, 0.131, 0.064}),
+          Pair("C", {0.152, 0.142, 0.021}, {0.181, 0.146, 0.033}),
+          Pair("D", {0.104, 0.021, 0.099}, {0.143, 0.031, 0.094})};
+}
+
+FieldSpec Spec() { return testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05); }
+
+// The discrete operator is symmetric and sources and readings share weights: R = R^T to
+// rounding of a direct solve (cond ~ 1e6 here).
+constexpr double kReciprocityTol = 1e-10;
+
+TEST(Reciprocity, TransferMatrixIsSymmetricWithObstacles) {
+  FieldSolver solver(Spec());
+  solver.Update(Obstacles());
+  const TransferResult t = solver.SolveTransfer(Dipoles(), Dipoles());
+  const double scale = t.R.cwiseAbs().maxCoeff();
+  EXPECT_LT((t.R - t.R.transpose()).cwiseAbs().maxCoeff() / scale, kReciprocityTol);
+  // The diagonal is the grid self-resistance of each pair.
+  for (int i = 0; i < t.R.rows(); ++i) EXPECT_DOUBLE_EQ(t.R(i, i), t.self_R_grid[i]);
+}
+
+TEST(Reciprocity, HoldsIn2D) {
+  FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.5, true);
+  FieldSolver solver(spec);
+  solver.Update(Obstacles());
+  const TransferResult t = solver.SolveTransfer(Dipoles(), Dipoles());
+  EXPECT_LT((t.R - t.R.transpose()).cwiseAbs().maxCoeff() / t.R.cwiseAbs().maxCoeff(),
+            kReciprocityTol);
+}
+
+TEST(Ground, VoltageDifferencesDoNotDependOnTheGroundCell) {
+  FieldSpec a = Spec(), b = Spec();
+  a.raster.ground_point_W = Eigen::Vector3d(0.005, 0.005, 0.005);
+  b.raster.ground_point_W = Eigen::Vector3d(0.27, 0.15, 0.11);
+  FieldSolver sa(a), sb(b);
+  sa.Update(Obstacles());
+  sb.Update(Obstacles());
+  EXPECT_NE(sa.map().system.ground_cell, sb.map().system.ground_cell);
+  const TransferResult ta = sa.SolveTransfer(Dipoles(), Dipoles());
+  const TransferResult tb = sb.SolveTransfer(Dipoles(), Dipoles());
+  // Net-zero drives: the ground carries no current, so only rounding differs.
+  constexpr double kGroundTol = 1e-10;
+  EXPECT_LT((ta.R - tb.R).cwiseAbs().maxCoeff() / ta.R.cwiseAbs().maxCoeff(), kGroundTol);
+}
+
+TEST(Ground, GroundPointInsideAnInsulatorIsAnInputError) {
+  FieldSpec a = Spec();
+  a.raster.ground_point_W = Eigen::Vector3d(0.12, 0.07, 0.05);  // centre of "rock"
+  FieldSolver s(a);
+  EXPECT_THROW(s.Update(Obstacles()), InputError);
+}
+
+TEST(Determinism, TransferMatrixIsBitwiseIdenticalForOneAndTwoThreads) {
+  Eigen::MatrixXd r[2];
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    FieldSolver solver(Spec());
+    solver.Update(Obstacles());
+    r[threads - 1] = solver.SolveTransfer(Dipoles(), Dipoles()).R;
+  }
+  omp_set_num_threads(2);
+  EXPECT_TRUE(r[0] == r[1]);
+}
+
+}  // namespace
+}  // namespace shoal::field

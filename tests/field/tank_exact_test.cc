@@ -2,7 +2,6 @@
 // tests/field/internal/neumann_box_green.h): dipole-to-dipole transfer resistances at three
 // resolutions, collinear, side by side and oblique pairs.
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -33,10 +32,24 @@ std::vector<Case> Receivers() {
   return {
       {"collinear 8 cm", Pair("R1", {0.20, 0.08, 0.06}, {0.28, 0.08, 0.06})},
       {"collinear 14 cm", Pair("R2", {0.26, 0.08, 0.06}, {0.30, 0.08, 0.06})},
-      {"side by side 4 cm", Pair("R3", {0.04, 0.12, 0.06}, {0.12, 0.12, 0.06})},
-      {"side by side 6 cm", Pair("R4", {0.04, 0.14, 0.06}, {0.12, 0.14, 0.06})},
-      {"oblique", Pair("R5", {0.18, 0.04, 0.02}, {0.24, 0.02, 0.10})},
+      {"side by side 6 cm", Pair("R3", {0.04, 0.14, 0.06}, {0.12, 0.14, 0.06})},
+      {"side by side 6 cm -y", Pair("R4", {0.04, 0.02, 0.06}, {0.12, 0.02, 0.06})},
+      {"crossed", Pair("R5", {0.10, 0.02, 0.06}, {0.10, 0.12, 0.06})},
+      {"oblique", Pair("R6", {0.18, 0.04, 0.02}, {0.24, 0.02, 0.10})},
   };
+}
+
+// Cancellation factor: sum of |G| of the four electrode couplings over |R|. The relative
+// error of R is about this times the relative error of a single coupling.
+double Cancellation(const ElectrodePair& e, const ElectrodePair& r) {
+  double sum = 0;
+  for (const auto* a : {&r.plus.p_W, &r.minus.p_W}) {
+    for (const auto* b : {&e.plus.p_W, &e.minus.p_W}) {
+      sum += 1 / (4 * 3.141592653589793 * kSigma * (*a - *b).norm());
+    }
+  }
+  return sum / std::abs(testing::NeumannBoxTransfer(kTank, kSigma, e.plus.p_W, e.minus.p_W,
+                                                   r.plus.p_W, r.minus.p_W));
 }
 
 double Exact(const ElectrodePair& e, const ElectrodePair& r) {
@@ -57,27 +70,62 @@ std::vector<double> Numerical(double h) {
 class TankExact : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    for (double h : {0.02, 0.01, 0.005}) {
-      const auto t0 = std::chrono::steady_clock::now();
-      numerical_.push_back(Numerical(h));
-      std::printf("h %g: %.2f s\n", h, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::printf("%-20s %12s %10s %10s %10s %7s %7s\n", "pair", "R exact", "err 2cm", "err 1cm",
-                "err 5mm", "p1", "p2");
+    for (double h : {0.02, 0.01, 0.005}) numerical_.push_back(Numerical(h));
+    std::printf("%-20s %12s %6s %10s %10s %10s %7s %7s\n", "pair", "R exact", "kappa", "err 2cm",
+                "err 1cm", "err 5mm", "p1", "p2");
+    std::printf("(next line: error of the Richardson extrapolation (4 R_5mm - R_1cm) / 3)\n");
     const auto cases = Receivers();
     for (size_t r = 0; r < cases.size(); ++r) {
       const double exact = Exact(Emitter(), cases[r].receiver);
       double e[3];
       for (int l = 0; l < 3; ++l) e[l] = numerical_[l][r] / exact - 1;
-      std::printf("%-20s %12.6g %10.2e %10.2e %10.2e %7.2f %7.2f\n", cases[r].name, exact, e[0],
+      std::printf("%-20s %12.6g %6.1f %10.2e %10.2e %10.2e %7.2f %7.2f\n", cases[r].name, exact,
+                  Cancellation(Emitter(), cases[r].receiver), e[0],
                   e[1], e[2], std::log2(std::abs(e[0] / e[1])), std::log2(std::abs(e[1] / e[2])));
+      std::printf("%90.2e\n", (4 * numerical_[2][r] - numerical_[1][r]) / 3 / exact - 1);
     }
   }
   static std::vector<std::vector<double>> numerical_;  // [level][receiver]
+  friend double TankExactNumerical(int level, size_t r);
 };
 std::vector<std::vector<double>> TankExact::numerical_;
+double TankExactNumerical(int level, size_t r) { return TankExact::numerical_[level][r]; }
 
-TEST_F(TankExact, Placeholder) {}
+double Error(int level, size_t r) {
+  const auto cases = Receivers();
+  return TankExactNumerical(level, r) / Exact(Emitter(), cases[r].receiver) - 1;
+}
+
+TEST_F(TankExact, ConvergesAtSecondOrder) {
+  // Observed order between h = 1 cm and 5 mm (the 2 cm grid is pre-asymptotic for the
+  // pairs 2 cm from a wall).
+  constexpr double kMinOrder = 1.8;
+  for (size_t r = 0; r < Receivers().size(); ++r) {
+    EXPECT_GE(std::log2(std::abs(Error(1, r) / Error(2, r))), kMinOrder) << Receivers()[r].name;
+  }
+}
+
+TEST_F(TankExact, PairsWithoutCancellationAreWithinOnePercentAtOneCentimetre) {
+  // Side-by-side pairs (kappa < 3): R is not a small difference of large couplings.
+  constexpr double kTol1cm = 1e-2, kTol5mm = 5e-3;
+  for (size_t r = 0; r < Receivers().size(); ++r) {
+    const Case& c = Receivers()[r];
+    if (Cancellation(Emitter(), c.receiver) >= 3) continue;
+    EXPECT_LT(std::abs(Error(1, r)), kTol1cm) << c.name;
+    EXPECT_LT(std::abs(Error(2, r)), kTol5mm) << c.name;
+  }
+}
+
+TEST_F(TankExact, RichardsonExtrapolationRemovesTheSecondOrderError) {
+  // If the error is c h^2 + O(h^4), (4 R_5mm - R_1cm) / 3 is exact to O(h^4): every pair,
+  // including the collinear ones with strong cancellation (kappa up to 360), within 0.25%.
+  constexpr double kTol = 2.5e-3;
+  for (size_t r = 0; r < Receivers().size(); ++r) {
+    const double rich = (4 * TankExactNumerical(2, r) - TankExactNumerical(1, r)) / 3;
+    EXPECT_LT(std::abs(rich / Exact(Emitter(), Receivers()[r].receiver) - 1), kTol)
+        << Receivers()[r].name;
+  }
+}
 
 }  // namespace
 }  // namespace shoal::field

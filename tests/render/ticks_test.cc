@@ -14,8 +14,8 @@ TEST(Ticks, NiceStepIsOneTwoOrFiveTimesPowerOfTen) {
 }
 
 TEST(Ticks, LinearTicksAreMultiplesOfStepInsideRange) {
-  const auto t = LinearTicks(-0.13, 0.52, 6);  // step 0.1
-  ASSERT_EQ(t.size(), 6u);
+  const auto t = LinearTicks(-0.13, 0.52, 6);  // step 0.1: -0.1, 0, ..., 0.5
+  ASSERT_EQ(t.size(), 7u);
   EXPECT_NEAR(t.front(), -0.1, 1e-12);
   EXPECT_NEAR(t.back(), 0.5, 1e-12);
   EXPECT_EQ(t[1], 0.0);  // exactly zero, not -1e-17

@@ -1,0 +1,331 @@
+// `shoal run SCENE -o OUT`: simulates a scene and writes the output folder
+// (engine/run_output.h), field maps at the start, the end and the scene's field_map times,
+// and the scene's plots. Exit codes: 0 complete, 2 bad input, 3 numerical failure,
+// 130 / 143 interrupted by SIGINT / SIGTERM (outputs kept, marked incomplete).
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "common/error.h"
+#include "engine/run_observer.h"
+#include "engine/run_output.h"
+#include "engine/scene_loader.h"
+#include "engine/simulation.h"
+#include "render/field_map.h"
+#include "render/renderer.h"
+#include "render/scalar_field.h"
+#include "render/slice_scene.h"
+#include "render/time_series_plot.h"
+#include "tools/command_registry.h"
+
+namespace shoal::tools {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void OnSignal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+using engine::FieldSnapshot;
+
+// Field-side shape -> render body (render's capsule/cylinder axis is body x, field's is z).
+render::Body3D ToRenderBody(const field::Shape& s, render::BodyKind kind) {
+  render::Body3D b;
+  b.name = s.name;
+  b.kind = kind;
+  Eigen::Matrix3d r = s.R_WB;
+  switch (s.kind) {
+    case field::ShapeKind::kSphere: b.shape = render::ShapeKind::kSphere; break;
+    case field::ShapeKind::kBox: b.shape = render::ShapeKind::kBox; break;
+    case field::ShapeKind::kCapsule: b.shape = render::ShapeKind::kCapsule; break;
+    case field::ShapeKind::kCylinder: b.shape = render::ShapeKind::kCylinder; break;
+  }
+  if (s.kind == field::ShapeKind::kCapsule || s.kind == field::ShapeKind::kCylinder) {
+    r = r * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
+  }
+  for (int a = 0; a < 3; ++a) {
+    b.p_W[a] = s.p_W[a];
+    b.half_extents[a] = s.half_extents[a];
+    for (int c = 0; c < 3; ++c) b.R_WB[3 * a + c] = r(a, c);
+  }
+  b.radius = s.radius;
+  b.half_length = s.half_length;
+  return b;
+}
+
+// Renders field maps from engine snapshots; counts what it wrote.
+class MapRenderer : public engine::RunObserver {
+ public:
+  MapRenderer(const engine::SceneSpec& scene, std::filesystem::path dir, bool render, bool progress)
+      : scene_(scene), dir_(std::move(dir)), render_(render), progress_(progress) {}
+
+  void OnFieldSnapshot(const FieldSnapshot& s) override {
+    if (!render_) return;
+    if (!renderer_) renderer_ = std::make_unique<render::Renderer>();
+    if (s.reason == "field_map") {
+      for (const engine::FieldMapSpec& m : scene_.output.field_maps) {
+        for (double t : m.times) {
+          if (t <= s.time + 1e-12 && t > s.time - scene_.simulation.dt - 1e-12) Write(s, &m);
+        }
+      }
+    } else {
+      Write(s, nullptr);
+    }
+  }
+
+  void OnProgress(const engine::ProgressInfo& p) override {
+    if (!progress_ || p.wall_seconds < 2.0) return;
+    std::fprintf(stderr, "\r  t = %.3f / %.3f s (%3.0f%%), %ld field solves, %.1f s wall   ",
+                 p.sim_time, p.duration, 100.0 * p.sim_time / p.duration, p.resolves,
+                 p.wall_seconds);
+    std::fflush(stderr);
+    printed_ = true;
+  }
+
+  void EndProgress() {
+    if (printed_) std::fprintf(stderr, "\n");
+  }
+  int maps() const { return maps_; }
+
+ private:
+  void Write(const FieldSnapshot& s, const engine::FieldMapSpec* spec) {
+    const field::Grid& g = *s.grid;
+    const field::CellFields* fields = s.fields;
+    if (spec && !spec->device.empty()) {
+      fields = nullptr;
+      for (const auto& [name, f] : s.unit_fields) {
+        if (name == spec->device) fields = f;
+      }
+    }
+    if (!fields) return;
+    const engine::FieldQuantity q = spec ? spec->quantity : engine::FieldQuantity::kPotential;
+    render::ScalarField3D f3;
+    f3.nx = g.nx;
+    f3.ny = g.ny;
+    f3.nz = g.nz;
+    f3.x0 = g.origin_W.x();
+    f3.y0 = g.origin_W.y();
+    f3.z0 = g.origin_W.z();
+    f3.dx = f3.dy = g.h;
+    f3.dz = g.is_2d() ? g.sheet_depth : g.h;
+    f3.values.resize(g.num_cells());
+    for (int64_t c = 0; c < g.num_cells(); ++c) {
+      const bool dropped = s.map->system.active[c] == 0;
+      double v = 0;
+      switch (q) {
+        case engine::FieldQuantity::kPotential: v = fields->phi[c]; break;
+        case engine::FieldQuantity::kFieldMagnitude: v = fields->E.col(c).norm(); break;
+        case engine::FieldQuantity::kCurrentDensity: v = fields->J.col(c).norm(); break;
+      }
+      f3.values[c] = dropped ? std::numeric_limits<double>::quiet_NaN() : v;
+    }
+    render::SliceAxis axis = render::SliceAxis::kZ;
+    double coordinate = 0.0;
+    if (spec && !g.is_2d()) {
+      axis = spec->slice_axis == 'x' ? render::SliceAxis::kX
+             : spec->slice_axis == 'y' ? render::SliceAxis::kY
+                                       : render::SliceAxis::kZ;
+      coordinate = spec->slice_position;
+    }
+    render::ScalarField2D f2;
+    if (g.is_2d()) {
+      f2.nx = g.nx;
+      f2.ny = g.ny;
+      f2.x0 = f3.x0;
+      f2.y0 = f3.y0;
+      f2.dx = f2.dy = g.h;
+      f2.values.assign(f3.values.begin(), f3.values.end());
+    } else {
+      f2 = render::ExtractSlice(f3, axis, coordinate);
+    }
+    render::Scene3D scene3;
+    scene3.name = scene_.title.empty() ? scene_.source : scene_.title;
+    scene3.time = s.time;
+    for (int a = 0; a < 3; ++a) {
+      scene3.tank_lo[a] = g.origin_W[a];
+      scene3.tank_hi[a] = g.origin_W[a] + g.size()[a];
+    }
+    for (const field::Shape& sh : *s.shapes) {
+      const int b = scene_.FindBody(sh.name);
+      const bool auv = b >= 0 && scene_.bodies[b].kind == engine::BodyKind::kAuv;
+      scene3.bodies.push_back(ToRenderBody(sh, auv ? render::BodyKind::kAuv : render::BodyKind::kObstacle));
+    }
+    for (const engine::ElectrodeMarker& e : s.electrodes) {
+      scene3.electrodes.push_back({{e.plus_W.x(), e.plus_W.y(), e.plus_W.z()}, +1, e.device});
+      scene3.electrodes.push_back({{e.minus_W.x(), e.minus_W.y(), e.minus_W.z()}, -1, e.device});
+    }
+    const double plane = g.is_2d() ? g.origin_W.z() + 0.5 * g.sheet_depth : coordinate;
+    const render::SliceScene slice =
+        render::MakeSliceScene(scene3, axis, plane, g.is_2d() ? 1e9 : 2 * g.h);
+    render::FieldMapOptions o;
+    if (spec) {
+      o.width = spec->width;
+      o.height = std::max(150, static_cast<int>(spec->width * 0.75));
+      o.isolines = spec->isolines;
+    }
+    o.quantity = q == engine::FieldQuantity::kPotential       ? render::Quantity::kPotential
+                 : q == engine::FieldQuantity::kFieldMagnitude ? render::Quantity::kFieldMagnitude
+                                                               : render::Quantity::kCurrentDensity;
+    char name[96];
+    std::snprintf(name, sizeof name, "field_%s_t%.4f%s%s.png", s.reason.c_str(), s.time,
+                  spec && !spec->device.empty() ? "_" : "",
+                  spec ? spec->device.c_str() : "");
+    render::WriteFieldMapPng(*renderer_, dir_ / name, f2, slice, o);
+    ++maps_;
+  }
+
+  const engine::SceneSpec& scene_;
+  std::filesystem::path dir_;
+  bool render_, progress_;
+  bool printed_ = false;
+  int maps_ = 0;
+  std::unique_ptr<render::Renderer> renderer_;
+};
+
+// The scene's [[output.plot]] entries as PNG time series.
+void WritePlots(const engine::SceneSpec& scene, const engine::RunResult& r,
+                const std::filesystem::path& dir) {
+  if (scene.output.plots.empty()) return;
+  render::Renderer renderer;
+  for (const engine::PlotSpec& p : scene.output.plots) {
+    std::vector<render::TimeSeries> series;
+    for (size_t i = 0; i < r.devices.size(); ++i) {
+      const engine::DeviceRecord& d = r.devices[i];
+      if (!p.devices.empty() && std::find(p.devices.begin(), p.devices.end(), d.name) == p.devices.end()) continue;
+      const size_t lane = series.size();
+      const double offset = lane < p.offsets.size() ? p.offsets[lane] : 0.0;
+      render::TimeSeries s;
+      s.label = d.name;
+      const double to = p.to.value_or(scene.simulation.duration);
+      for (size_t k = 0; k < d.tick_time.size(); ++k) {
+        const double t = d.tick_time[k];
+        if (t < p.from || t > to) continue;
+        double y = 0;
+        switch (p.quantity) {
+          case engine::TraceQuantity::kX: y = d.x.empty() ? 0 : d.x[k]; break;
+          case engine::TraceQuantity::kEmitted: y = d.emitted.empty() ? 0 : d.emitted[k]; break;
+          case engine::TraceQuantity::kReceived: y = d.received.empty() ? 0 : d.received[k]; break;
+          case engine::TraceQuantity::kCompensated:
+            y = d.received.empty() ? 0 : d.received[k] - d.k1_positive * d.emitted[k];
+            if (!d.emitted.empty() && d.emitted[k] < 0) y = d.received[k] - d.k1_negative * d.emitted[k];
+            break;
+          case engine::TraceQuantity::kImpedance: y = d.impedance.empty() ? 0 : d.impedance[k]; break;
+          case engine::TraceQuantity::kRatio:
+            y = (d.emitted.empty() || d.emitted[k] == 0) ? std::numeric_limits<double>::quiet_NaN()
+                                                          : d.received[k] / d.emitted[k];
+            break;
+        }
+        s.t.push_back(t);
+        s.y.push_back(y + offset);
+      }
+      if (!s.t.empty()) series.push_back(std::move(s));
+    }
+    if (series.empty()) continue;
+    std::vector<render::PlotEvent> events;
+    for (const engine::EventSpec& e : scene.events) {
+      events.push_back({e.time, std::string(engine::ToString(e.action)) + " " + e.target});
+    }
+    render::TimeSeriesPlotOptions o;
+    o.frame.title = p.name;
+    o.quantity = std::string(engine::ToString(p.quantity));
+    const render::Image img = render::RenderTimeSeriesPlot(renderer, series, events, o);
+    render::WritePng(dir / (p.name + ".png"), img,
+                     render::MakePngMetadata(scene.source, scene.simulation.duration, o.quantity));
+  }
+}
+
+struct RunArgs {
+  std::string scene;
+  std::string out;
+  std::string coupling = "hardware";
+  std::string reduction = "mean";
+  bool no_render = false;
+  bool quiet = false;
+  double substep = 2e-3;
+};
+
+int RunCommand(const RunArgs& a) {
+  using Clock = std::chrono::steady_clock;
+  engine::RunOptions options;
+  options.coupling = engine::ParseCouplingModel(a.coupling, "--coupling");
+  options.reduction = engine::ParsePerDipoleReduction(a.reduction, "--reduction");
+  if (!(a.substep > 0 && a.substep <= 0.1)) {
+    throw InputError("--physics-substep: " + std::to_string(a.substep) + "; must be in (0, 0.1] s");
+  }
+  options.physics_substep = a.substep;
+  options.stop_requested = &g_stop;
+
+  const engine::SceneSpec scene = engine::LoadScene(a.scene);
+  const std::filesystem::path dir(a.out);
+  auto t_io = Clock::now();
+  engine::BeginRunOutput(dir, scene);
+  const double begin_io = std::chrono::duration<double>(Clock::now() - t_io).count();
+
+  g_stop = false;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  MapRenderer observer(scene, dir, !a.no_render, !a.quiet && isatty(STDERR_FILENO));
+  engine::Simulation sim(scene, options);
+  sim.Run(&observer);
+  observer.EndProgress();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  engine::RunResult result = sim.result();
+  result.times.io += begin_io;
+  if (!a.no_render && result.status == engine::RunStatus::kComplete) {
+    auto t_r = Clock::now();
+    WritePlots(scene, result, dir);
+    result.times.render += std::chrono::duration<double>(Clock::now() - t_r).count();
+  }
+  engine::FinishRunOutput(dir, scene, options, &result);
+
+  if (result.status == engine::RunStatus::kInterrupted) {
+    std::fprintf(stderr, "shoal run: %s; outputs in %s are marked incomplete\n",
+                 result.message.c_str(), dir.c_str());
+    return g_signal.load() == SIGTERM ? 143 : 130;
+  }
+  if (result.status == engine::RunStatus::kFailed) {
+    std::fprintf(stderr, "shoal run: %s: %s\nshoal run: outputs so far are in %s, marked incomplete\n",
+                 result.exit_code == 3 ? "numerical failure" : "error", result.message.c_str(),
+                 dir.c_str());
+    return result.exit_code;
+  }
+  if (!a.quiet) {
+    std::fprintf(stderr,
+                 "shoal run: %s: %.3f s simulated in %.2f s wall (%ld field solves, %d maps); "
+                 "outputs in %s\n",
+                 scene.source.c_str(), result.sim_time, result.times.total, result.field.resolves,
+                 observer.maps(), dir.c_str());
+  }
+  return 0;
+}
+
+CommandRegistrar reg("run", "Simulate a scene; write traces, summary and field maps to a folder",
+                     [](CLI::App& sub) -> CommandRun {
+                       auto args = std::make_shared<RunArgs>();
+                       sub.add_option("scene", args->scene, "Scene file (TOML)")->required();
+                       sub.add_option("-o,--output", args->out, "Output folder")->required();
+                       sub.add_option("--coupling", args->coupling,
+                                      "hardware (full chain), matrix (g_ij) or per-dipole (g^j)");
+                       sub.add_option("--reduction", args->reduction,
+                                      "per-dipole g^j from g_ij: mean or max over receivers");
+                       sub.add_option("--physics-substep", args->substep,
+                                      "longest Bullet substep [s] (default 0.002)");
+                       sub.add_flag("--no-render", args->no_render, "skip PNG field maps and plots");
+                       sub.add_flag("-q,--quiet", args->quiet, "no progress or final line");
+                       return [args]() { return RunCommand(*args); };
+                     });
+
+}  // namespace
+}  // namespace shoal::tools
