@@ -479,9 +479,13 @@ DeviceSpec ReadDevice(TomlTable& parent, const toml::table& table, size_t index)
   TomlTable t = parent.Child(table, path, &d.loc);
   d.name = t.RequiredString("name");
   d.body = t.String("body", "");
+  // A body-less device may give a holder frame; its electrodes are folded into the world
+  // frame below.
+  Eigen::Vector3d holder_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d holder_orientation_deg = Eigen::Vector3d::Zero();
   if (d.body.empty()) {
-    d.position = t.Vec3("position", d.position, kCoordinate, "m");
-    d.orientation_deg = t.Vec3("orientation_deg", d.orientation_deg, kAngle, "deg");
+    holder_position = t.Vec3("position", holder_position, kCoordinate, "m");
+    holder_orientation_deg = t.Vec3("orientation_deg", holder_orientation_deg, kAngle, "deg");
   } else {
     for (std::string_view key : {"position", "orientation_deg"})
       if (t.Has(key))
@@ -496,6 +500,14 @@ DeviceSpec ReadDevice(TomlTable& parent, const toml::table& table, size_t index)
   d.emitter = ReadPair(t, "emitter", path);
   d.receiver = ReadPair(t, "receiver", path);
   d.electrode_radius = t.Number("electrode_radius", d.electrode_radius, Range{1e-5, 0.05}, "m");
+  if (d.body.empty()) {
+    const Eigen::Matrix3d R_WH = BodyRotation(holder_orientation_deg);
+    for (auto* pair : {&d.emitter, &d.receiver}) {
+      if (!*pair) continue;
+      (*pair)->plus = holder_position + R_WH * (*pair)->plus;
+      (*pair)->minus = holder_position + R_WH * (*pair)->minus;
+    }
+  }
 
   const bool current = d.mode == DeviceMode::kCurrent;
   const bool mirror = d.role == DeviceRole::kMirror;

@@ -241,8 +241,8 @@ enum class DeviceRole {
   kMirror,      ///< electrical mirror: senses, then re-emits gain * xi_w[n - delay]
 };
 
-/// Two electrodes in the device frame (the body frame, or the holder frame of a body-less
-/// device).
+/// Two electrodes in the device frame: the carrying body's frame, or the world for a
+/// body-less device.
 struct ElectrodePairSpec {
   Eigen::Vector3d plus = Eigen::Vector3d::Zero();   ///< [m] E+ or R+
   Eigen::Vector3d minus = Eigen::Vector3d::Zero();  ///< [m] E- or R-
@@ -372,14 +372,10 @@ struct CurrentModeSpec {
 struct DeviceSpec {
   std::string name;  ///< required, unique
   /// Carrying body (an `[[auv]]` name); electrodes are then in its body frame. Empty: the
-  /// device is fixed in the world (a holder in the tank, frame given by position and
-  /// orientation_deg below).
+  /// device is fixed in the world (a holder in the tank) and its electrodes are world-frame.
+  /// (The file may place a body-less device with `position` / `orientation_deg`; the loader
+  /// folds that holder frame into the electrode coordinates.)
   std::string body;
-  /// [m] body-less devices only: origin of the fixed holder frame H in the world; electrodes
-  /// are given in H (p_W = position + BodyRotation(orientation_deg) * p_H). Zero for devices
-  /// on a body (they use the body frame). See ElectrodeWorldPosition (scene_validation.h).
-  Eigen::Vector3d position{0.0, 0.0, 0.0};
-  Eigen::Vector3d orientation_deg{0.0, 0.0, 0.0};  ///< [deg] holder frame, body-less only
   DeviceMode mode = DeviceMode::kPotential;
   DeviceRole role = DeviceRole::kOscillator;
   bool emit = true;     ///< drives its emitter (false: listens only, paper Part 1 / 3)

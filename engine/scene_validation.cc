@@ -62,8 +62,7 @@ struct Electrode {
 Eigen::Vector3d ElectrodeWorldPosition(const SceneSpec& scene,
                                        const DeviceSpec& device,
                                        const Eigen::Vector3d& p_device) {
-  if (device.body.empty())
-    return device.position + BodyRotation(device.orientation_deg) * p_device;
+  if (device.body.empty()) return p_device;
   const int b = scene.FindBody(device.body);
   SHOAL_CHECK(b >= 0) << "device '" << device.name << "' rides on unknown body '" << device.body
                       << "' (the loader checks this)";

@@ -19,8 +19,7 @@ namespace shoal::engine {
 void ValidateSceneGeometry(const SceneSpec& scene);
 
 /// World position [m] at t = 0 of a device electrode given in the device frame: the body
-/// frame at the body's initial pose when the device rides on a body, else the device's fixed
-/// holder frame (DeviceSpec::position, orientation_deg).
+/// frame at the body's initial pose when the device rides on a body, else the world.
 Eigen::Vector3d ElectrodeWorldPosition(const SceneSpec& scene,
                                        const DeviceSpec& device,
                                        const Eigen::Vector3d& p_device);

@@ -140,9 +140,6 @@ void WriteDevice(std::ostream& o, const DeviceSpec& d) {
   o << "\n[[device]]\n";
   o << "name = " << Str(d.name) << "\n";
   o << "body = " << Str(d.body) << "\n";
-  if (d.body.empty())
-    o << "position = " << Vec(d.position) << "\norientation_deg = " << Vec(d.orientation_deg)
-      << "\n";
   o << "mode = " << Str(std::string(ToString(d.mode))) << "\n";
   o << "role = " << Str(std::string(ToString(d.role))) << "\n";
   if (!current) o << "emit = " << Bool(d.emit) << "\nreceive = " << Bool(d.receive) << "\n";

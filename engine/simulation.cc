@@ -486,9 +486,11 @@ struct Simulation::Impl {
     for (size_t k = 0; k < q_dev.size(); ++k) devs[q_dev[k]].receiver->SetInput(t, u_q[k]);
   }
 
+  // The emitter outputs `emitted` (DAC-quantised) from t on, or nothing (on = false; the
+  // tick's emitted value is kept for the k1 term and the trace).
   void SetDrive(Dev& d, double t, double emitted, bool on) {
     d.signal_on = on;
-    d.emitted = emitted;
+    if (on) d.emitted = emitted;
     double v = 0;
     if (on && d.p >= 0) {
       bool clipped = false;
@@ -629,7 +631,8 @@ struct Simulation::Impl {
       if (d.spec.mirror.off_while_reading) SetDrive(d, t, 0.0, false);
     } else {
       // Write f(x_n) to the DAC: the pulse starts.
-      SetDrive(d, t, osc::DeviceEmission(d.map, d.x), d.spec.emit);
+      d.emitted = osc::DeviceEmission(d.map, d.x);
+      SetDrive(d, t, d.emitted, d.spec.emit);
       if (pulse < d.next_tick - t) d.pulse_end = t + pulse;
     }
     d.pending_read = t + d.spec.clock.read_delay;
@@ -645,6 +648,7 @@ struct Simulation::Impl {
       const int n = static_cast<int>(d.store.size()) - 1;
       const int k = n - d.spec.mirror.delay;
       const double out = (d.mirror_active && k >= 0) ? rec.mirror_gain * d.store[k] : 0.0;
+      d.emitted = out;
       SetDrive(d, t, out, d.mirror_active && d.spec.emit);
       const double pulse = d.spec.clock.pulse_duration.value_or(d.spec.clock.period);
       if (d.last_tick + pulse < d.next_tick) d.pulse_end = d.last_tick + pulse;

@@ -1,5 +1,6 @@
 #include "field/cholmod_solver.h"
 
+#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -95,6 +96,23 @@ void CheckStatus(const cholmod_common& cm, const char* what) {
       throw NumericalError(fmt::format("CHOLMOD {}: unknown status {}", what, cm.status));
   }
 }
+
+// Runs CHOLMOD's BLAS (OpenBLAS built on OpenMP follows omp_get_max_threads) on one
+// thread while alive, so factors and solves are bitwise identical for any thread count.
+class ScopedSingleThreadBlas {
+ public:
+  explicit ScopedSingleThreadBlas(bool active) : previous_(active ? omp_get_max_threads() : 0) {
+    if (previous_ > 0) omp_set_num_threads(1);
+  }
+  ~ScopedSingleThreadBlas() {
+    if (previous_ > 0) omp_set_num_threads(previous_);
+  }
+  ScopedSingleThreadBlas(const ScopedSingleThreadBlas&) = delete;
+  ScopedSingleThreadBlas& operator=(const ScopedSingleThreadBlas&) = delete;
+
+ private:
+  int previous_;
+};
 
 }  // namespace
 
@@ -357,6 +375,7 @@ struct CholmodSolver::Impl {
     factor_from_updown = true;
     ++consecutive_updowns;
     ++updown_count;
+    ++stats.low_rank_updates;
   }
 
   // r = b - A x for one column, ||r|| / ||b||.
@@ -391,6 +410,7 @@ CholmodSolver::~CholmodSolver() = default;
 
 void CholmodSolver::Setup(const FaceSystem& system) {
   Impl& m = *impl_;
+  const ScopedSingleThreadBlas blas(m.options.deterministic);
   const auto start = Clock::now();
   m.CheckSystem(system);
   m.Free();
@@ -414,6 +434,7 @@ void CholmodSolver::Update(const FaceSystem& system, const std::vector<int>& /*c
     Setup(system);
     return;
   }
+  const ScopedSingleThreadBlas blas(m.options.deterministic);
   const auto start = Clock::now();
   m.CheckSystem(system);
   std::vector<double> gx, gy, gz, extra;
@@ -459,6 +480,7 @@ void CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
   Impl& m = *impl_;
   SHOAL_CHECK(m.L != nullptr) << "CholmodSolver::Solve before Setup";
   SHOAL_CHECK(b.rows() == m.n()) << b.rows() << " rows for " << m.n() << " cells";
+  const ScopedSingleThreadBlas blas(m.options.deterministic);
   const auto start = Clock::now();
   Eigen::MatrixXd rhs = b;
   // Inactive cells (identity rows) get a zero right-hand side, hence 0 V.

@@ -44,6 +44,10 @@ struct CholmodOptions {
   double updown_residual_limit = 1e-9;
   /// Largest factor allowed [bytes]; 0 = half of the physical memory.
   double memory_limit_bytes = 0;
+  /// Run CHOLMOD's BLAS on one thread so results are bitwise identical for any OpenMP
+  /// thread count (STYLE.md). false lets OpenBLAS use all OpenMP threads: faster factors
+  /// of large 3D grids, results equal to rounding (~1e-16 relative) only.
+  bool deterministic = true;
 
   /// Throws InputError naming the field, its value and the allowed range.
   void Validate() const;

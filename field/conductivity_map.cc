@@ -50,8 +50,15 @@ class Sampler {
   Sampler(const std::vector<Material>& materials, double h, int s)
       : materials_(materials), h_(h), s_(s), delta_(h / s) {}
 
-  // Ramp occupancy of a point at signed distance d (continuous in d).
-  double Occupancy(double d) const { return std::clamp(0.5 - d / delta_, 0.0, 1.0); }
+  // Occupancy of a point at signed distance d: the integral of a hat of half-width delta
+  // (the sample spacing), a C1 step from 1 (d <= -delta) to 0 (d >= delta). Shifted copies
+  // on the sample lattice sum to a linear function, so plane fractions are exact.
+  double Occupancy(double d) const {
+    const double u = d / delta_;
+    if (u <= -1) return 1.0;
+    if (u >= 1) return 0.0;
+    return u < 0 ? 1.0 - 0.5 * (u + 1) * (u + 1) : 0.5 * (1 - u) * (1 - u);
+  }
 
   // Samples the region spanned by `axes` around `centre`: a regular lattice with spacing
   // h / s. Candidates are material indices; `conductor_slots[m]` maps a candidate to its

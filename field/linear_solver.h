@@ -21,6 +21,7 @@ struct SolverStats {
   std::string name;            ///< "cholmod", "pfmg-pcg", ...
   int setups = 0;              ///< full setups (symbolic analysis / hierarchy build)
   int updates = 0;             ///< numeric refactorisations, up/downdates or re-setups
+  int low_rank_updates = 0;    ///< of `updates`, those done as low-rank up/downdates
   int solves = 0;              ///< right-hand sides solved
   long iterations = 0;         ///< total iterations (iterative solvers), 0 for direct
   double final_relative_residual = 0;  ///< ||b - A x|| / ||b|| of the last RHS

@@ -14,7 +14,20 @@
 ///   Its Jacobian's top-left entry is a - 2 a x.
 ///
 /// As a network (network.h), each variant is m = 1 with MapKind kTransformed, kStrayAlpha or
-/// kLogistic respectively and NetworkSpec::k3, k4.
+/// kLogistic respectively and NetworkSpec::k3, k4 (history x_{-1} = x_{-2} = x_0).
+///
+/// Which paper claims each reproduces (tests/oscillators/delayed_test.cc, ClassifyNetworkOrbit
+/// with 5000 transient steps):
+/// - kDelayed3Eqs: eq:delyedJacobian exactly; fig:BFDelay1 (0.45 x_{n-1} moves the first period
+///   doubling back from alpha = 3 to 3 - k3 = 2.55); fig:BFDelay2's backward shift of the second
+///   doubling (-0.45 x_{n-1} - 0.45 x_{n-2}: period 4 from alpha ~ 3.105 instead of 1 + sqrt 6).
+///   Not the printed stationary state. Its k3 sweep at alpha = 3.1 (fig:BFDelayK21) is
+///   quasi-periodic near k3 = -0.1 but a fixed point for k3 in [-0.8, -0.2].
+/// - kStrayAlpha: at alpha = 3.1 every orbit diverges (alpha (2 - alpha) < -3), so it cannot be
+///   the model behind any alpha = 3.1 figure; kept because it is what eq:coupledSystemDF prints.
+/// - kLogisticForm: the printed stationary state {0, (a-1+k3+k4)/a}; at alpha = 3.1 its k3 sweep
+///   turns non-periodic at k3 ~ -0.0333 (the end of fig:BFDelayK21's printed range) but is a
+///   fixed point for k3 in [-0.5, -0.05].
 
 #include <array>
 #include <complex>

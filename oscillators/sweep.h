@@ -24,8 +24,8 @@ SweepParameter ParseSweepParameter(std::string_view name);
 
 /// Sets `parameter` of `spec` to `value`. Throws shoal::InputError when the value is not
 /// allowed for that parameter (non-integer m or gamma, m < 1, gamma < 0, non-finite).
-/// For kM with explicit per-dipole gains, the gains vector must be resized by the caller
-/// (it throws if sizes disagree); with random gains it just changes m.
+/// For kM only num_devices changes: use random gains (or kNone/kNeighbour coupling) when
+/// sweeping m; explicit per-device vectors of the old size then fail NetworkSpec::Validate.
 void SetParameter(NetworkSpec& spec, SweepParameter parameter, double value);
 
 }  // namespace shoal::osc

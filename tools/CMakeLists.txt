@@ -6,6 +6,7 @@ add_executable(shoal
   cmd_orbit.cc
   cmd_run.cc
   cmd_bifurcation.cc
+  cmd_plot.cc
   cmd_paper.cc
   paper_analysis.cc
   paper_claims.cc

@@ -21,20 +21,27 @@ void DrawColorBar(Canvas& c, double x0, double y0, double x1, double y1, const C
   }
   c.StrokeRect(x0, y0, x1, y1, s.frame_w, ink);
   const double tick_len = std::round(s.tick_px * 0.4);
+  // About one tick per 2.2 label heights.
+  const int target = std::max(3, static_cast<int>((y1 - y0) / (s.tick_px * 2.2)));
   double max_w = 0;
-  const double step = scale.TickStep();
-  for (double v : scale.Ticks()) {
+  const double step = scale.TickStep(target);
+  for (double v : scale.Ticks(target)) {
     const double y = ybar(v);
     c.Line({x1, y}, {x1 + tick_len, y}, s.frame_w, ink);
     const std::string label = FormatTick(v, step);
     max_w = std::max(max_w, c.MeasureText(label, s.tick_px).width);
     c.Text(x1 + tick_len + 4, y, label, s.tick_px, ink, HAlign::kLeft, VAlign::kMiddle);
   }
-  std::string label = q.symbol + " [" + q.unit + "]";
-  if (scale.kind() == ScaleKind::kSymLog) label += ", symlog (linear below " + FormatTick(scale.linthresh(), 0) + ")";
-  if (scale.kind() == ScaleKind::kLog) label += ", log";
-  c.Text(x1 + tick_len + 10 + max_w, 0.5 * (y0 + y1), label, s.label_px, ink,
-         HAlign::kCenter, VAlign::kTop, true);
+  c.Text(x1 + tick_len + 10 + max_w, 0.5 * (y0 + y1), q.symbol + " [" + q.unit + "]", s.label_px,
+         ink, HAlign::kCenter, VAlign::kTop, true);
+  // The scale kind under the bar.
+  std::string note;
+  if (scale.kind() == ScaleKind::kSymLog) note = "symlog, linear within ±" + FormatTick(scale.linthresh(), 0);
+  if (scale.kind() == ScaleKind::kLog) note = "log scale";
+  if (!note.empty()) {
+    c.Text(c.width() - 4, y1 + s.tick_px * 0.5, note, std::max(9, s.tick_px - 2),
+           Color::Hex(0x555555), HAlign::kRight, VAlign::kTop);
+  }
 }
 
 }  // namespace shoal::render::internal

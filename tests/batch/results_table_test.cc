@@ -34,7 +34,8 @@ TEST(FlattenSummary, DevicesArrayUsesTheirNames) {
 TEST(FlattenSummary, WallClockKeysAreLeftOut) {
   const auto summary = nlohmann::ordered_json::parse(R"({
     "timings": {"solve": 1.5}, "wall_time": 3.0, "host": "n01",
-    "field": {"solves": 7, "wall_time_per_solve": 0.1}
+    "field": {"solves": 7, "wall_time_per_solve": 0.1, "seconds": 0.4, "solve_seconds": 0.3},
+    "wall_seconds": {"total": 2.0}
   })");
   EXPECT_EQ(FlattenSummary(summary), (Flat{{"field.solves", "7"}}));
 }

@@ -24,7 +24,10 @@ ResultsTable Table() {
 }
 
 TEST(SweepCurve, GroupsReplicatesIntoMeanAndSampleStd) {
-  const auto curve = SweepCurve(Table(), "m", "D1.ratio", SourceLocation{"s.toml", 3, 1});
+  const auto curves = SweepCurves(Table(), "m", "D1.ratio", {}, SourceLocation{"s.toml", 3, 1});
+  ASSERT_EQ(curves.size(), 1u);
+  EXPECT_EQ(curves[0].label, "D1.ratio");
+  const auto& curve = curves[0].points;
   ASSERT_EQ(curve.size(), 3u);
   EXPECT_EQ(curve[0].x, 2.0);
   EXPECT_EQ(curve[0].count, 1u);
@@ -38,7 +41,7 @@ TEST(SweepCurve, GroupsReplicatesIntoMeanAndSampleStd) {
 
 TEST(SweepCurve, UnknownMetricSuggestsAColumn) {
   try {
-    SweepCurve(Table(), "m", "D1.ratoi", SourceLocation{"s.toml", 3, 1});
+    SweepCurves(Table(), "m", "D1.ratoi", {}, SourceLocation{"s.toml", 3, 1});
     FAIL();
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("s.toml:3:1: sweep.plot.y = 'D1.ratoi' is not a column"));
@@ -47,9 +50,28 @@ TEST(SweepCurve, UnknownMetricSuggestsAColumn) {
 }
 
 TEST(SweepCurve, CsvHasOneLinePerX) {
-  const auto curve = SweepCurve(Table(), "m", "D1.ratio", SourceLocation{});
-  EXPECT_EQ(CurveCsv(curve, "m", "D1.ratio"),
-            "m,D1.ratio.mean,D1.ratio.std,count\n2,-0.5,0,1\n5,2,1.4142135623730951,2\n10,2,0,1\n");
+  const auto curves = SweepCurves(Table(), "m", "D1.ratio", {}, SourceLocation{});
+  EXPECT_EQ(CurveCsv(curves, "m", "D1.ratio"),
+            "curve,m,D1.ratio.mean,D1.ratio.std,count\nD1.ratio,2,-0.5,0,1\n"
+            "D1.ratio,5,2,1.4142135623730951,2\nD1.ratio,10,2,0,1\n");
+}
+
+TEST(SweepCurve, OtherSweptColumnsSplitTheCurves) {
+  ResultsTable t;
+  t.columns = {"e", "m", "status", "r"};
+  t.rows = {{"-0.01", "5", "complete", "1"}, {"-0.01", "10", "complete", "2"},
+            {"-0.02", "5", "complete", "3"}, {"-0.02", "10", "complete", "5"},
+            {"-0.01", "5", "complete", "3"}};
+  const auto curves = SweepCurves(t, "e", "r", {"m"}, SourceLocation{});
+  ASSERT_EQ(curves.size(), 2u);
+  EXPECT_EQ(curves[0].label, "m = 5");  // first seen first
+  EXPECT_EQ(curves[1].label, "m = 10");
+  ASSERT_EQ(curves[0].points.size(), 2u);
+  EXPECT_EQ(curves[0].points[0].x, -0.02);
+  EXPECT_EQ(curves[0].points[0].mean, 3.0);
+  EXPECT_EQ(curves[0].points[1].x, -0.01);
+  EXPECT_EQ(curves[0].points[1].mean, 2.0);  // (1 + 3) / 2
+  EXPECT_EQ(curves[0].points[1].count, 2u);
 }
 
 }  // namespace

@@ -6,7 +6,10 @@ shoal_add_test(shoal_engine_tests
     motion_script_test.cc
     event_queue_test.cc
     hardware_chain_test.cc
-  LIBS shoal_engine)
+    coupling_test.cc
+    self_calibration_test.cc
+    simulation_test.cc
+  LIBS shoal_engine OpenMP::OpenMP_CXX)
 
 # Scene files: loader, writer, validation, shipped scenes (no Bullet world needed).
 shoal_add_test(shoal_scene_tests
@@ -15,3 +18,8 @@ shoal_add_test(shoal_scene_tests
     scene_validation_test.cc
     shipped_scenes_test.cc
   LIBS shoal_scene)
+
+# Every shipped scene, run for a few steps through the coupled engine.
+shoal_add_test(shoal_shipped_scene_run_tests
+  SOURCES shipped_scenes_run_test.cc
+  LIBS shoal_engine)

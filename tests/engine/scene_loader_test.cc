@@ -503,6 +503,41 @@ TEST(SceneLoader, KeyLocationsPointAtTheValues) {
   EXPECT_FALSE(s.simulation.loc.Has("dt"));
 }
 
+TEST(SceneLoader, HolderFrameOfABodylessDeviceIsFoldedIntoWorldElectrodes) {
+  const SceneSpec s = ParseScene(R"([field]
+dimension = 2
+[[device]]
+name = "TX"
+position = [0.1, -0.05, 0.0]
+orientation_deg = [0.0, 0.0, 90.0]
+receive = false
+emitter = { plus = [0.04, 0.01, 0.0], minus = [-0.04, 0.01, 0.0] }
+)",
+                                 "h.toml");
+  // Yaw 90 maps holder x -> world y and holder y -> world -x.
+  constexpr double kTol = 1e-15;  // one rotation of 0.1 m coordinates
+  const ElectrodePairSpec& e = *s.devices[0].emitter;
+  EXPECT_NEAR(e.plus.x(), 0.1 - 0.01, kTol);
+  EXPECT_NEAR(e.plus.y(), -0.05 + 0.04, kTol);
+  EXPECT_NEAR(e.minus.x(), 0.1 - 0.01, kTol);
+  EXPECT_NEAR(e.minus.y(), -0.05 - 0.04, kTol);
+}
+
+TEST(SceneLoader, DeviceOnABodyCannotAlsoGiveAHolderFrame) {
+  const std::string e = ErrorOf(R"([[auv]]
+name = "A"
+shape = { kind = "sphere", radius = 0.02 }
+[[device]]
+name = "TX"
+body = "A"
+position = [0.1, 0.0, 0.0]
+receive = false
+emitter = { plus = [0.04, 0.0, 0.0], minus = [-0.04, 0.0, 0.0] }
+)");
+  EXPECT_THAT(e, HasSubstr("bad.toml:7:12:"));
+  EXPECT_THAT(e, HasSubstr("uses the body's frame"));
+}
+
 TEST(SceneLoader, EventsAreSortedByTimeKeepingFileOrderAtEqualTimes) {
   const SceneSpec s = ParseScene(std::string(kBase) + R"(
 [[event]]

@@ -122,7 +122,7 @@ TEST(ConvexGeometry, SupportOfARotatedBoxIsItsFarthestCorner) {
   EXPECT_NEAR(t.x(), 1.02, 1e-15);
 }
 
-TEST(ElectrodeWorldPosition, FollowsTheBodyPoseOrTheHolderFrame) {
+TEST(ElectrodeWorldPosition, FollowsTheBodyPose) {
   SceneSpec scene;
   BodySpec body;
   body.name = "A";
@@ -134,12 +134,8 @@ TEST(ElectrodeWorldPosition, FollowsTheBodyPoseOrTheHolderFrame) {
   const Eigen::Vector3d p = ElectrodeWorldPosition(scene, on_body, {0.05, 0, 0});
   EXPECT_NEAR(p.x(), 0.1, 1e-15);
   EXPECT_NEAR(p.y(), 0.25, 1e-15);
-  DeviceSpec fixed;
-  fixed.position = {-0.1, 0, 0};
-  fixed.orientation_deg = {0, 0, 180};
-  const Eigen::Vector3d q = ElectrodeWorldPosition(scene, fixed, {0.05, 0, 0});
-  EXPECT_NEAR(q.x(), -0.15, 1e-15);
-  EXPECT_NEAR(q.y(), 0.0, 1e-15);
+  DeviceSpec fixed;  // body-less: already world-frame
+  EXPECT_EQ(ElectrodeWorldPosition(scene, fixed, {0.05, 0, 0}), Eigen::Vector3d(0.05, 0, 0));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "oscillators/network.h"
+#include "oscillators/period.h"
 
 namespace shoal::osc {
 namespace {
@@ -99,6 +100,24 @@ TEST(Delayed, PositiveK3ShiftsFirstDoublingBackwards) {
   EXPECT_FALSE(DelayedStationaryStates(DelayedForm::kDelayed3Eqs, 2.6, k3, 0.0)[0].stable);
   // Without feedback 0 is still stable at 2.6 (loses stability at 3).
   EXPECT_TRUE(DelayedStationaryStates(DelayedForm::kDelayed3Eqs, 2.6, 0.0, 0.0)[0].stable);
+}
+
+TEST(Delayed, NegativeFeedbackPullsSecondDoublingBackwards) {
+  // fig:BFDelay2: -0.45 x_{n-1} - 0.45 x_{n-2} shifts the second bifurcation backwards: at
+  // alpha = 3.2 (period 2 without feedback, second doubling at 1 + sqrt 6 = 3.449) the orbit
+  // already has period 4.
+  auto period = [](double k3, double k4) {
+    NetworkSpec s;
+    s.alpha = 3.2;
+    s.k3 = k3;
+    s.k4 = k4;
+    const NetworkModel m(s);
+    PeriodOptions o;
+    o.transient = 5000;
+    return ClassifyNetworkOrbit(m, MakeInitialState(m, 0.05), o).period;
+  };
+  EXPECT_EQ(period(0.0, 0.0), 2);
+  EXPECT_EQ(period(-0.45, -0.45), 4);
 }
 
 }  // namespace

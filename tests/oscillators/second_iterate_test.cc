@@ -118,5 +118,34 @@ TEST(SecondIterate, PositiveCouplingLosesStableRealStatesNearPaperValue) {
   EXPECT_FALSE(AnyStableReal(0.335));
 }
 
+// Real state with the smallest spectral radius.
+SecondIterateState LeastUnstableReal(double k2) {
+  SecondIterateState best;
+  double r_best = 1e300;
+  for (const auto& q : CoupledPairStationaryStates(3.1, k2)) {
+    const double r = std::max(std::abs(q.eigenvalues[0]), std::abs(q.eigenvalues[1]));
+    if (q.real && r < r_best) {
+      r_best = r;
+      best = q;
+    }
+  }
+  return best;
+}
+
+TEST(SecondIterate, BifurcationTypesArePeriodDoublingAndNeimarkSacker) {
+  // Paper: "a period-doubling scenario for k2 < 0, ... a Neimark-Sacker bifurcation for
+  // k2 > 0": just past -0.21 a real eigenvalue is below -1; just past 0.33 a complex pair
+  // has left the unit circle.
+  const SecondIterateState pd = LeastUnstableReal(-0.215);
+  const auto& l = std::abs(pd.eigenvalues[0]) > std::abs(pd.eigenvalues[1]) ? pd.eigenvalues[0]
+                                                                              : pd.eigenvalues[1];
+  EXPECT_LT(l.real(), -1.0);
+  EXPECT_NEAR(l.imag(), 0.0, 1e-9);
+  const SecondIterateState ns = LeastUnstableReal(0.335);
+  EXPECT_GT(std::abs(ns.eigenvalues[0].imag()), 0.1);
+  EXPECT_NEAR(ns.eigenvalues[0].imag(), -ns.eigenvalues[1].imag(), 1e-9);
+  EXPECT_GT(std::abs(ns.eigenvalues[0]), 1.0);
+}
+
 }  // namespace
 }  // namespace shoal::osc

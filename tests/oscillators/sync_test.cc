@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "common/random.h"
+#include "oscillators/network.h"
+
 namespace shoal::osc {
 namespace {
 
@@ -38,6 +41,31 @@ TEST(Sync, TemporaryAgreementDoesNotCountAsSynchronised) {
   t.setZero();
   t(9, 1) = 0.5;  // agree until row 8, then split
   EXPECT_FALSE(AnalyzeSync(t, {}).synchronised);
+}
+
+TEST(Sync, PaperCollNetworkSynchronisesWithinTenSteps) {
+  // fig:CollMirror(a): m = 10, g^j = e - Random(), e = -0.01, initial conditions random in
+  // [0, 0.1]: "global synchronization within the first ten steps". The figure resolves
+  // ~1e-2 (its x range is ~0.2), so agreement is judged at that tolerance; two steps of slack
+  // for the period-2 phase.
+  SyncOptions visual;
+  visual.tolerance = 1e-2;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    NetworkSpec s;
+    s.num_devices = 10;
+    s.coupling = CouplingKind::kPerDipole;
+    s.random_gains = true;
+    s.gain_e = -0.01;
+    s.gain_seed = seed;
+    const NetworkModel m(s);
+    Rng rng(seed + 100);
+    Eigen::VectorXd x0(10);
+    for (int i = 0; i < 10; ++i) x0[i] = 0.1 * rng.Uniform();
+    const Trajectory t = Simulate(m, MakeInitialState(m, x0), 400);
+    const SyncResult r = AnalyzeSync(t.x, visual);
+    EXPECT_TRUE(r.synchronised);
+    EXPECT_LE(r.sync_step, 12) << "seed " << seed;
+  }
 }
 
 }  // namespace

@@ -112,8 +112,10 @@ TEST(BifurcationPlot, DenserAttractorsAreDarker) {
   o.point_alpha = 0.05;
   const Image img = RenderBifurcationPlot(SharedRenderer(), p, x, o);
   auto point_colour = [](Rgba8 c) { return c.r < 252 && c.b > c.r + 2; };
-  const auto ends = FindPixels(img, point_colour);
-  ASSERT_GT(ends.count, 100);
+  // The frame's vertical edges (dark ink on the middle row) are the parameter axis' ends 0 and 3.
+  const auto frame = FindPixels(img, [](Rgba8 c) { return c.r < 60 && c.g < 60 && c.b < 60; }, 0,
+                                img.height / 2, img.width, img.height / 2 + 1);
+  ASSERT_GT(frame.x1 - frame.x0, 200);
   // Mean darkness (255 - red) of the point-coloured pixels in a column.
   auto darkness = [&](double px) {
     const auto col = FindPixels(img, point_colour, static_cast<int>(px) - 2, 0, static_cast<int>(px) + 3);
@@ -124,8 +126,8 @@ TEST(BifurcationPlot, DenserAttractorsAreDarker) {
         if (point_colour(img.At(xx, y))) sum += 255 - img.At(xx, y).r, ++n;
     return n ? sum / n : 0.0;
   };
-  const double span = ends.x1 - ends.x0;
-  const double sparse = darkness(ends.x0 + span / 3), dense = darkness(ends.x0 + 2 * span / 3);
+  const double span = frame.x1 - frame.x0;
+  const double sparse = darkness(frame.x0 + span / 3), dense = darkness(frame.x0 + 2 * span / 3);
   // A pixel hit n times has coverage 1 - 0.95^n: ~1-2 hits give ~5-10 %, ~20-40 hits 64-87 %.
   EXPECT_GT(sparse, 5);
   EXPECT_GT(dense, 4 * sparse);

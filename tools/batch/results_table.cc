@@ -3,6 +3,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "tools/batch/sweep_value.h"
 
@@ -66,7 +67,9 @@ bool IsWallClockKey(const std::string& key) {
   for (const char* k : kExact) {
     if (key == k) return true;
   }
-  return key.find("wall") != std::string::npos;
+  const std::string_view k(key);
+  return k.find("wall") != std::string_view::npos || k == "seconds" ||
+         (k.size() > 8 && k.substr(k.size() - 8) == "_seconds");
 }
 
 std::vector<std::pair<std::string, std::string>> FlattenSummary(const nlohmann::ordered_json& summary) {

@@ -2,8 +2,8 @@
 /// results.csv: one row per run, sorted by run index, with the swept values, seed, status and
 /// the run's summary.json metrics flattened into columns ("D1.period", "D1.ratio", ...).
 ///
-/// Wall-clock data (keys named timings, timing, performance, host, hostname, date, or
-/// containing "wall") is left out, so the table is bitwise identical whatever the order of
+/// Wall-clock data (keys named timings, timing, performance, host, hostname, date, seconds,
+/// ending in "_seconds", or containing "wall") is left out, so the table is bitwise identical whatever the order of
 /// the runs, the number of jobs or of machines; those keys stay in each run's summary.json.
 
 #include <filesystem>

@@ -20,14 +20,23 @@ struct CurvePoint {
   size_t count = 0;     ///< runs averaged
 };
 
-/// Groups the complete runs of `table` by the numeric column `x` and averages the numeric
-/// column `y` (rows whose y is empty or not a finite number are left out). Sorted by x; x
-/// values without any usable run are omitted. Throws InputError at `where` when a column does
-/// not exist (suggesting the nearest) or no run has a usable y.
-std::vector<CurvePoint> SweepCurve(const ResultsTable& table, const std::string& x,
-                                   const std::string& y, const SourceLocation& where);
+/// One curve: the runs sharing the values of the grouping columns.
+struct LabelledCurve {
+  std::string label;               ///< "m = 5, e = -0.01", or the y column without groups
+  std::vector<CurvePoint> points;  ///< sorted by x
+};
 
-/// CSV of a curve: header "<x>,<y>.mean,<y>.std,count".
-std::string CurveCsv(const std::vector<CurvePoint>& curve, const std::string& x, const std::string& y);
+/// Groups the complete runs of `table` by the columns `group_by` (one curve per distinct
+/// combination, in order of first appearance, i.e. run index order) and within a curve by the
+/// numeric column `x`, averaging the numeric column `y` (rows whose y is empty or not a finite
+/// number are left out). x values without any usable run are omitted. Throws InputError at
+/// `where` when a column does not exist (suggesting the nearest) or no run has a usable y.
+std::vector<LabelledCurve> SweepCurves(const ResultsTable& table, const std::string& x,
+                                       const std::string& y, const std::vector<std::string>& group_by,
+                                       const SourceLocation& where);
+
+/// CSV of curves: header "curve,<x>,<y>.mean,<y>.std,count", one line per point.
+std::string CurveCsv(const std::vector<LabelledCurve>& curves, const std::string& x,
+                     const std::string& y);
 
 }  // namespace shoal::batch

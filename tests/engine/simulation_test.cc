@@ -1,0 +1,240 @@
+// The coupled loop end to end on small 2D scenes.
+#include "engine/simulation.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/run_output.h"
+#include "engine/run_summary.h"
+#include "engine/scene_loader.h"
+
+namespace shoal::engine {
+namespace {
+
+// Two devices 12 cm apart in a small 2D tank; `extra` is appended to the scene.
+std::string TwoDeviceScene(const std::string& extra, const std::string& osc = "k2 = 0.3") {
+  return R"(
+[simulation]
+duration = 0.3
+dt = 0.01
+seed = 11
+
+[tank]
+size = [0.4, 0.2, 0.1]
+
+[field]
+dimension = 2
+cell_size = 0.01
+
+[[device]]
+name = "D1"
+position = [-0.06, 0.0, 0.0]
+emitter = { plus = [0.03, 0.01, 0.0], minus = [-0.03, 0.01, 0.0] }
+receiver = { plus = [0.03, -0.01, 0.0], minus = [-0.03, -0.01, 0.0] }
+oscillator = { alpha = 3.1, x0 = 0.1, )" + osc + R"( }
+
+[[device]]
+name = "D2"
+position = [0.06, 0.0, 0.0]
+emitter = { plus = [0.03, 0.01, 0.0], minus = [-0.03, 0.01, 0.0] }
+receiver = { plus = [0.03, -0.01, 0.0], minus = [-0.03, -0.01, 0.0] }
+oscillator = { alpha = 3.1, x0 = 0.1, )" + osc + R"( }
+clock = { start_phase = 0.4, frequency_offset = 0.2 }
+)" + extra;
+}
+
+RunResult RunText(const std::string& text, RunOptions options = {}) {
+  const SceneSpec scene = ParseScene(text, "test.toml");
+  Simulation sim(scene, options);
+  sim.Run(nullptr);
+  return sim.result();
+}
+
+TEST(Simulation, DeviceSwitchedOnByEventStartsTickingAtThatTime) {
+  const RunResult r = RunText(TwoDeviceScene(R"(
+[[event]]
+time = 0.1
+action = "device_off"
+target = "D1"
+
+[[event]]
+time = 0.153
+action = "device_on"
+target = "D1"
+)"));
+  ASSERT_EQ(r.status, RunStatus::kComplete) << r.message;
+  const DeviceRecord& d1 = r.devices[0];
+  bool gap_seen = false;
+  for (size_t k = 1; k < d1.tick_time.size(); ++k) {
+    if (d1.tick_time[k] - d1.tick_time[k - 1] > 0.01) {
+      gap_seen = true;
+      EXPECT_LT(d1.tick_time[k - 1], 0.1);            // last tick before the switch-off
+      EXPECT_GE(d1.tick_time[k - 1], 0.1 - 0.002);
+      EXPECT_NEAR(d1.tick_time[k], 0.153, 1e-12);      // start_phase 0: first tick at switch-on
+      EXPECT_EQ(d1.x[k], 0.1);                        // restarts from x0
+    }
+  }
+  EXPECT_TRUE(gap_seen);
+  EXPECT_EQ(d1.calibrations, 2);  // k1 auto: self-calibrates at every switch-on
+}
+
+TEST(Simulation, SelfCalibratedK1CancelsTheOwnSignalOfALoneDevice) {
+  // D2 silent: D1's compensated term xi^w - k1 xi^o is down to noise and quantisation.
+  const RunResult r = RunText(TwoDeviceScene("", "k2 = 0.5") + R"(
+[[event]]
+time = 0.0
+action = "device_off"
+target = "D2"
+)");
+  ASSERT_EQ(r.status, RunStatus::kComplete) << r.message;
+  const DeviceRecord& d = r.devices[0];
+  double worst = 0, own = 0;
+  for (size_t k = d.x.size() / 2; k < d.x.size(); ++k) {
+    const double k1 = d.emitted[k] >= 0 ? d.k1_positive : d.k1_negative;
+    worst = std::max(worst, std::abs(d.received[k] - k1 * d.emitted[k]));
+    own = std::max(own, std::abs(d.received[k]));
+  }
+  // Noise 5 mV rms (<= 25 mV peaks) over V_u = 5 V * k_dac / 2048 per map unit.
+  const double vu = 5.0 * d.k_dac / 2048;
+  EXPECT_LT(worst, 0.03 / vu);
+  EXPECT_GT(own, 10 * worst);  // the own signal was far above that
+}
+
+TEST(Simulation, TracesAndSummaryAreBitwiseIdenticalForOneAndTwoThreads) {
+  const std::string text = TwoDeviceScene(R"(
+[[auv]]
+name = "mover"
+shape = { kind = "sphere", radius = 0.02 }
+position = [0.0, 0.06, 0.0]
+motion = { kind = "constant_velocity", velocity = [0.05, 0.0, 0.0] }
+)");
+  const SceneSpec scene = ParseScene(text, "test.toml");
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Simulation sim(scene, {});
+    sim.Run(nullptr);
+    RunResult r = sim.result();
+    r.times = StageTimes{};  // wall times differ between runs
+    return std::make_pair(TracesCsv(scene, r), SummaryJson(scene, {}, r, Summarise(r)));
+  };
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(2);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
+  EXPECT_GT(one.first.size(), 1000u);
+}
+
+TEST(Simulation, MovingBodyTriggersReSolvesAndStaticSceneSolvesTwice) {
+  const RunResult still = RunText(TwoDeviceScene(""));
+  EXPECT_EQ(still.field.resolves, 2);  // t = 0 and the end
+  const RunResult moving = RunText(TwoDeviceScene(R"(
+[[auv]]
+name = "mover"
+shape = { kind = "sphere", radius = 0.02 }
+position = [0.0, 0.06, 0.0]
+motion = { kind = "constant_velocity", velocity = [0.05, 0.0, 0.0] }
+)"));
+  // 5 cm/s over 0.3 s with resolve_distance 1 mm: a solve at least every 2 steps of 1 cm... of
+  // 0.5 mm each, i.e. >= 15 solves.
+  EXPECT_GE(moving.field.resolves, 15);
+  EXPECT_LE(moving.field.resolves, 32);
+}
+
+TEST(Simulation, OscillatorDivergenceFailsTheRunWithExitCodeThree) {
+  const RunResult r = RunText(TwoDeviceScene("", "k2 = 4.5, k1 = 0.0, divergence_limit = 1.0"));
+  EXPECT_EQ(r.status, RunStatus::kFailed);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_THAT(r.message, testing::HasSubstr("diverged"));
+  EXPECT_FALSE(r.devices[0].x.empty());  // what was recorded is kept
+}
+
+std::string ReadFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Simulation, FailedRunLeavesFolderMarkedIncomplete) {
+  const SceneSpec scene =
+      ParseScene(TwoDeviceScene("", "k2 = 4.5, k1 = 0.0, divergence_limit = 1.0"), "test.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "shoal_engine_test_failed";
+  std::filesystem::remove_all(dir);
+  BeginRunOutput(dir, scene);
+  Simulation sim(scene, {});
+  sim.Run(nullptr);
+  RunResult r = sim.result();
+  FinishRunOutput(dir, scene, {}, &r);
+  EXPECT_TRUE(std::filesystem::exists(dir / kIncompleteMarker));
+  const std::string summary = ReadFile(dir / "summary.json");
+  EXPECT_THAT(summary, testing::HasSubstr("\"status\": \"incomplete\""));
+  EXPECT_THAT(summary, testing::HasSubstr("\"end\": \"failed\""));
+  EXPECT_THAT(ReadFile(dir / "traces.csv"), testing::StartsWith("time,device,x,emitted"));
+}
+
+TEST(Simulation, InterruptedRunStopsAndIsMarkedIncomplete) {
+  const SceneSpec scene = ParseScene(TwoDeviceScene(""), "test.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "shoal_engine_test_interrupted";
+  std::filesystem::remove_all(dir);
+  BeginRunOutput(dir, scene);
+  std::atomic<bool> stop{true};  // as if SIGINT arrived before the first step
+  RunOptions o;
+  o.stop_requested = &stop;
+  Simulation sim(scene, o);
+  sim.Run(nullptr);
+  RunResult r = sim.result();
+  EXPECT_EQ(r.status, RunStatus::kInterrupted);
+  EXPECT_LT(r.sim_time, scene.simulation.duration);
+  FinishRunOutput(dir, scene, o, &r);
+  EXPECT_TRUE(std::filesystem::exists(dir / kIncompleteMarker));
+  EXPECT_THAT(ReadFile(dir / "summary.json"), testing::HasSubstr("\"end\": \"interrupted\""));
+}
+
+TEST(Simulation, CompleteRunRemovesTheMarker) {
+  const SceneSpec scene = ParseScene(TwoDeviceScene(""), "test.toml");
+  const auto dir = std::filesystem::temp_directory_path() / "shoal_engine_test_complete";
+  std::filesystem::remove_all(dir);
+  BeginRunOutput(dir, scene);
+  EXPECT_TRUE(std::filesystem::exists(dir / kIncompleteMarker));
+  Simulation sim(scene, {});
+  sim.Run(nullptr);
+  RunResult r = sim.result();
+  FinishRunOutput(dir, scene, {}, &r);
+  EXPECT_FALSE(std::filesystem::exists(dir / kIncompleteMarker));
+  EXPECT_THAT(ReadFile(dir / "summary.json"), testing::HasSubstr("\"status\": \"complete\""));
+  EXPECT_TRUE(std::filesystem::exists(dir / "scene.resolved.toml"));
+}
+
+TEST(Simulation, IdealMatrixCouplingMatchesTheSmallSignalGainOfTheChain) {
+  // Without filter, noise, offset and ADC, and with a symmetric amplifier, the hardware chain
+  // is linear: its reading equals the matrix coupling's sum_j g_ij xi^o_j.
+  const std::string hw =
+      "hardware = { highpass_cutoff = 0.0, noise_rms = 0.0, offset = 0.0, adc_bits = 0 }\n";
+  std::string text = TwoDeviceScene("", "k2 = 0.0");
+  // Insert the same hardware table into both devices.
+  for (size_t pos = 0; (pos = text.find("oscillator = {", pos)) != std::string::npos;) {
+    text.insert(pos, hw);
+    pos += hw.size() + 14;
+  }
+  RunOptions matrix;
+  matrix.coupling = CouplingModel::kMatrix;
+  const RunResult a = RunText(text), b = RunText(text, matrix);
+  ASSERT_EQ(a.status, RunStatus::kComplete) << a.message;
+  ASSERT_EQ(b.status, RunStatus::kComplete) << b.message;
+  ASSERT_EQ(a.devices[1].received.size(), b.devices[1].received.size());
+  double worst = 0, scale = 0;
+  for (size_t k = 0; k < a.devices[1].received.size(); ++k) {
+    worst = std::max(worst, std::abs(a.devices[1].received[k] - b.devices[1].received[k]));
+    scale = std::max(scale, std::abs(b.devices[1].received[k]));
+  }
+  EXPECT_LT(worst, 1e-9 * scale);
+  EXPECT_GT(scale, 0.0);
+}
+
+}  // namespace
+}  // namespace shoal::engine
