@@ -5,6 +5,8 @@
 #
 #   bash bench/report_field.sh build-x          # build dir with field_bench built
 #   FIELD_BENCH_FILTER='2d_256|3d_100' bash bench/report_field.sh build-x   # a subset
+#   FIELD_BENCH_JSON=run.json bash bench/report_field.sh build-x   # tables from a saved run
+#                                  # (field_bench --benchmark_out=run.json, SHOAL_BENCH_BIG=1)
 #
 # Tables give wall-clock times; the goals also give the CPU time of all threads (CHOLMOD runs
 # OpenBLAS threads, PFMG one), which is less sensitive to other load on a shared machine.
@@ -20,16 +22,21 @@ json=$(mktemp)
 strategy=$(mktemp)
 trap 'rm -f "$json" "$strategy"' EXIT
 "$bench" --strategy > "$strategy"
-SHOAL_BENCH_BIG=1 timeout 3600 "$bench" --benchmark_filter="${FIELD_BENCH_FILTER:-.}" \
-  --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json >/dev/null
+if [ -n "${FIELD_BENCH_JSON:-}" ]; then
+  cp "$FIELD_BENCH_JSON" "$json"
+else
+  SHOAL_BENCH_BIG=1 timeout 3600 "$bench" --benchmark_filter="${FIELD_BENCH_FILTER:-.}" \
+    --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json >/dev/null
+fi
 
 python3 - "$json" "$strategy" <<'PY'
 import json, sys
 runs = json.load(open(sys.argv[1]))["benchmarks"]
 strategy = open(sys.argv[2]).read().strip()
 
-def key(name):  # strip the "/min_time:0.300" suffix
-    return "/".join(p for p in name.split("/") if not p.startswith("min_time"))
+def key(name):  # strip the "/min_time:0.300/process_time/real_time" suffixes
+    return "/".join(p for p in name.split("/")
+                    if not p.startswith("min_time") and p not in ("process_time", "real_time"))
 
 res = {key(b["name"]): b for b in runs if b.get("run_type", "iteration") == "iteration"}
 unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}
@@ -63,8 +70,8 @@ print("one insulating 12 x 8 x 8-cell obstacle (12 x 8 in 2D); the field update 
 print("cell and re-solves 4 emitters. Wall-clock times of `bench/field_bench` (Google Benchmark),")
 print("one run of `bash bench/report_field.sh <build>`. PFMG-PCG tolerance 1e-10 (the default;")
 print("docs/solver-tolerance.md: R within 1e-6 relative of CHOLMOD on every pair), so PFMG and")
-print("CHOLMOD are compared at the same accuracy in R. The load average during the run was")
-print(f"{open('/proc/loadavg').read().split()[0]} on {__import__('os').cpu_count()} cores at the end.")
+print("CHOLMOD are compared at the same accuracy in R. Load average at the end of the run:")
+print(f"{open('/proc/loadavg').read().split()[0]} on {__import__('os').cpu_count()} cores (a shared machine).")
 print()
 print("### Automatic solver choice (`field/solver_strategy.h`)")
 print()
@@ -81,10 +88,12 @@ print()
 print("### CHOLMOD")
 print()
 print("Setup = symbolic analysis + numeric factorisation (supernodal); analysis = setup - refactor")
-print("(derived); updown = rank-k up/downdate of the simplicial LDL' factor for the one-cell move.")
+print("(derived); updown = rank-k up/downdate of the simplicial LDL' factor for the one-cell move;")
+print("factor memory = CHOLMOD's symbolic size, est. = solver_strategy's model, heap held = bytes")
+print("malloc reports held by the set-up solver (factor, matrix, workspace).")
 print()
-print("| grid | setup | refactor | analysis | updown | solve 1 RHS | solve 4 | solve 8 | nnz(L) | nnz(L) est. | factor memory | est. |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+print("| grid | setup | refactor | analysis | updown | solve 1 RHS | solve 4 | solve 8 | nnz(L) | nnz(L) est. | factor memory | est. | heap held |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for g in grids:
     s, r = ms(f"cholmod_setup/{g}"), ms(f"cholmod_refactor/{g}")
     if s is None: continue
@@ -93,11 +102,11 @@ for g in grids:
           f"{t(ms(f'cholmod_solve/{g}/rhs1'))} | {t(ms(f'cholmod_solve/{g}/rhs4'))} | "
           f"{t(ms(f'cholmod_solve/{g}/rhs8'))} | {f(ctr(f'cholmod_setup/{g}', 'nnz_L'))} | "
           f"{f(ctr(f'cholmod_setup/{g}', 'nnz_L_est'))} | {mb(ctr(f'cholmod_setup/{g}', 'factor_bytes'))} | "
-          f"{mb(ctr(f'cholmod_setup/{g}', 'factor_bytes_est'))} |")
+          f"{mb(ctr(f'cholmod_setup/{g}', 'factor_bytes_est'))} | {mb(ctr(f'cholmod_setup/{g}', 'heap_bytes'))} |")
 print()
 print("### PFMG-PCG (hypre Struct, 1 rank)")
 print()
-print("| grid | setup | iterations / RHS | solve 1 RHS | solve 4 | solve 8 | memory est. | RSS growth in setup |")
+print("| grid | setup | iterations / RHS | solve 1 RHS | solve 4 | solve 8 | memory est. | heap held |")
 print("|---|---|---|---|---|---|---|---|")
 for g in grids:
     s = ms(f"pfmg_setup/{g}")
@@ -105,7 +114,7 @@ for g in grids:
     print(f"| {g} | {t(s)} | {f(ctr(f'pfmg_solve/{g}/rhs4', 'iterations_per_rhs'))} | "
           f"{t(ms(f'pfmg_solve/{g}/rhs1'))} | {t(ms(f'pfmg_solve/{g}/rhs4'))} | "
           f"{t(ms(f'pfmg_solve/{g}/rhs8'))} | {mb(ctr(f'pfmg_setup/{g}', 'bytes_est'))} | "
-          f"{mb(ctr(f'pfmg_setup/{g}', 'rss_delta_bytes'))} |")
+          f"{mb(ctr(f'pfmg_setup/{g}', 'heap_bytes'))} |")
 print()
 print("### Field update: obstacle moves one cell, 4 emitters re-solved")
 print()
@@ -128,6 +137,8 @@ for g in grids:
 print()
 print("### Goals")
 print()
+print("Verdict: met only if both the wall-clock and the all-threads CPU ratio reach the goal.")
+print()
 print("| goal | measured (same run) | verdict |")
 print("|---|---|---|")
 paths_key = {"CHOLMOD updown": "cholmod_updown", "PFMG warm": "pfmg_warm"}
@@ -139,7 +150,8 @@ def goal(label, g, need):
     ratio = ref / fastest
     ref_cpu, fast_cpu = cpu(f"update/{g}/cholmod_refactor"), cpu(f"update/{g}/{paths_key[name]}")
     cpu_ratio = ref_cpu / fast_cpu
-    verdict = "met" if ratio >= need else "**not met**"
+    # Both clocks must agree: on a loaded shared machine the wall ratio alone can be far off.
+    verdict = "met" if min(ratio, cpu_ratio) >= need else "**not met**"
     print(f"| {label} | wall: {t(ref)} refactor + solve vs {t(fastest)} {name} = {ratio:.1f}x; "
           f"CPU (all threads): {t(ref_cpu)} vs {t(fast_cpu)} = {cpu_ratio:.1f}x | {verdict} |")
 goal("2D 256^2: incremental update >= 10x faster than refactorisation + solve", "2d_256x256", 10)

@@ -169,8 +169,8 @@ struct MotionSpec {
   /// kConstantVelocity, kVelocitySetpoint: [m/s] world frame, each component |v| <= 10.
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< [rad/s] kConstantVelocity
-  // kCircle: position(t) = center + radius (cos th, sin th, 0), th = start + 2 pi t / period
-  // (clockwise: minus).
+  // kCircle: position(t) = center + radius (cos th, sin th, 0) with
+  // th = start_angle + 2 pi (t - start_time) / period for t >= start_time (clockwise: minus).
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< [m] world frame
   double radius = 0.0;                                ///< [m] > 0
   double period = 1.0;                                ///< [s] > 0, one revolution

@@ -138,6 +138,59 @@ class Sampler {
     return f;
   }
 
+  // Conductivity of the dual box of a face normal to `axis` (s^3 samples: s layers along
+  // the axis, s x s columns across it), as the mean of the two Wiener-type bounds:
+  // - columns in parallel, each a series of its samples (resistivities mixed by occupancy):
+  //   an upper bound;
+  // - layers in series, each a parallel of its samples (conductivities mixed by occupancy):
+  //   a lower bound.
+  // Both are exact for interfaces normal or parallel to the axis; for oblique interfaces
+  // their errors have opposite signs and largely cancel in the mean. Insulators count as
+  // water here (the open-area fraction handles them).
+  double DualBoxConductivity(const Eigen::Vector3d& centre,
+                             int axis,
+                             const std::vector<int>& candidates,
+                             double sigma_water,
+                             bool two_d) const {
+    const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+    const int nb = (two_d && b == 2) ? 1 : s_, nc = (two_d && c == 2) ? 1 : s_;
+    std::vector<int> conductors;
+    for (int m : candidates) {
+      if (!materials_[m].insulator) conductors.push_back(m);
+    }
+    std::vector<double> column_resistance(static_cast<size_t>(nb) * nc, 0.0);
+    std::vector<double> layer_conductance(s_, 0.0);
+    for (int ia = 0; ia < s_; ++ia) {
+      for (int ic = 0; ic < nc; ++ic) {
+        for (int ib = 0; ib < nb; ++ib) {
+          Eigen::Vector3d p = centre;
+          p[axis] += ((ia + 0.5) / s_ - 0.5) * h_;
+          if (nb > 1) p[b] += ((ib + 0.5) / s_ - 0.5) * h_;
+          if (nc > 1) p[c] += ((ic + 0.5) / s_ - 0.5) * h_;
+          double remaining = 1.0, resistivity = 0, conductivity = 0;
+          for (int m : conductors) {
+            const double take =
+                std::min(remaining, Occupancy(SignedDistance(*materials_[m].shape, p)));
+            resistivity += take / materials_[m].sigma;
+            conductivity += take * materials_[m].sigma;
+            remaining -= take;
+          }
+          resistivity += remaining / sigma_water;
+          conductivity += remaining * sigma_water;
+          column_resistance[ib + nb * ic] += resistivity;
+          layer_conductance[ia] += conductivity;
+        }
+      }
+    }
+    double upper = 0;
+    for (double r : column_resistance) upper += s_ / r;
+    upper /= nb * nc;
+    double layers_resistance = 0;
+    for (double g : layer_conductance) layers_resistance += (nb * nc) / g;
+    const double lower = s_ / layers_resistance;
+    return 0.5 * (upper + lower);
+  }
+
   // Squared axis component of the unit surface normal of `shape` at p (1/3 where the
   // distance field has no gradient).
   double NormalComponent2(const Shape& shape, const Eigen::Vector3d& p, int axis,
@@ -351,33 +404,7 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
         bool any_conductor = false;
         for (int m : list) any_conductor |= !materials[m].insulator;
         if (any_conductor && open > 0) {
-          const Fractions fv = sampler.Sample(p, {true, true, !two_d}, list, true);
-          const double rest = 1.0 - fv.insulator;
-          double cond_total = 0;
-          int dominant = -1;
-          for (size_t k = 0; k < fv.conductor.size(); ++k) {
-            cond_total += fv.conductor[k];
-            if (fv.conductor[k] > 0 && (dominant < 0 || fv.conductor[k] > fv.conductor[dominant])) {
-              dominant = static_cast<int>(k);
-            }
-          }
-          if (dominant >= 0 && rest > 1e-12) {
-            double arith = 0, inv_harm = 0;
-            const double fw = std::max(0.0, rest - cond_total) / rest;
-            arith += fw * sigma_water;
-            inv_harm += fw / sigma_water;
-            for (size_t k = 0; k < fv.conductor.size(); ++k) {
-              if (materials[list[k]].insulator || fv.conductor[k] == 0) continue;
-              const double f = fv.conductor[k] / rest;
-              const double s = materials[list[k]].sigma;
-              arith += f * s;
-              inv_harm += f / s;
-            }
-            const double harm = 1.0 / inv_harm;
-            const double n2 = sampler.NormalComponent2(*materials[list[dominant]].shape, p, a, two_d);
-            // Kottke-Farjadpour-Johnson: harmonic across the interface, arithmetic along it.
-            sigma_eff = n2 * harm + (1.0 - n2) * arith;
-          }
+          sigma_eff = sampler.DualBoxConductivity(p, a, list, sigma_water, two_d);
         }
         conductance = sigma_eff * open * thickness;
       }

@@ -11,13 +11,12 @@
 /// - Insulators (conductivity 0): the open-area fraction of each face (s x s samples on the
 ///   face; s samples along the edge in 2D) multiplies its conductance. Cells whose faces are
 ///   all closed drop out (active = 0, cell_state = kInsulator).
-/// - Conductors (conductivity > 0): on the dual box of each face (h^3 centred on the face,
-///   spanning the two half cells) the volume fractions f_i give the anisotropic average of
-///   Kottke, Farjadpour & Johnson (PRE 77, 036611, 2008):
-///     sigma_face = n_a^2 * harmonic + (1 - n_a^2) * arithmetic,
-///   where n_a is the axis component of the dominant conductor's surface normal. It is
-///   second-order accurate at smooth interfaces, and exact for interfaces parallel or normal
-///   to the face.
+/// - Conductors (conductivity > 0): the dual box of each face (h^3 centred on the face,
+///   spanning the two half cells) is cut into s x s columns along the face normal; each
+///   column's conductivity is the harmonic mean of its s sample conductivities (series), the
+///   face's is the arithmetic mean over the columns (parallel). This is exact for interfaces
+///   normal or parallel to the face and, unlike the diagonal of an anisotropic average,
+///   stays accurate at high contrast (measured: 1% for a 100x sphere at radius/h = 6).
 /// - Contrast cap: conductor conductivities above max_contrast * sigma_water are used as
 ///   max_contrast * sigma_water (default 1e4). This keeps the matrix well conditioned; the
 ///   cost is a relative error of about 3/max_contrast in the polarisation of a perfectly

@@ -187,6 +187,7 @@ void PfmgSolver::Setup(const FaceSystem& system) {
   box_values_.assign(static_cast<size_t>(n) * entries, 0.0);
   vector_values_.assign(static_cast<size_t>(n), 0.0);
   active_ = system.active;
+  newly_active_.clear();
   ground_cell_ = system.ground_cell;
   WriteRows(system, h.lower, h.upper);
   CheckHypre(HYPRE_StructMatrixAssemble(h.a), "StructMatrixAssemble");

@@ -13,11 +13,15 @@
 /// A diverged item has status kDiverged with its step; its samples are 0 and must be skipped
 /// (never NaN). Items are classified from their recorded samples (period.h, no exponent).
 ///
-/// Hot path: single-device maps (with k3/k4 delays, no mirror) and synchronous per-dipole
-/// networks without mirror run a lane-batched, allocation-free kernel over blocks of
-/// (value, attempt) items; everything else runs network.h's Step.
+/// Hot path: single-device maps (any coupling reduces to c x; k3/k4 delays allowed) and
+/// synchronous uncoupled or per-dipole networks, all without mirror, run a lane-batched kernel
+/// (internal/lane_kernel.h: blocks of 128 (m = 1) or 32 (m > 1) items advanced together,
+/// allocation-free per step, AVX2 when the CPU has it) that rounds exactly like network.h's
+/// Step; everything else (mirror, matrix/neighbour networks, asynchronous order) runs Step.
+/// Blocks are a fixed partition of the items, so results do not depend on the thread count.
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -62,6 +66,10 @@ struct BifurcationResult {
   size_t item(int k, int a) const { return static_cast<size_t>(k) * attempts + a; }
   /// Sample r of item (k, a).
   double sample(int k, int a, int r) const { return samples[item(k, a) * record + r]; }
+  /// The `record` samples of item (k, a), e.g. for PeriodTwoRatio (ratio.h needs record >= 4).
+  std::span<const double> series(int k, int a) const {
+    return {samples.data() + item(k, a) * record, static_cast<size_t>(record)};
+  }
 };
 
 /// Computes the diagram (OpenMP over items). Throws shoal::InputError on an invalid spec.

@@ -17,8 +17,8 @@
 
 namespace shoal::osc {
 
-/// R = high/low of a recorded period-2 series, or nullopt if the series is not of period 2
-/// (period detection with `options`) or low == 0.
+/// R = high/low of a recorded period-2 series, or nullopt if the series has fewer than 4
+/// samples, is not of period 2 (period detection with `options`) or low == 0.
 std::optional<double> PeriodTwoRatio(std::span<const double> series,
                                       const PeriodOptions& options = {});
 

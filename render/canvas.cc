@@ -525,15 +525,27 @@ Image Canvas::Finish() {
   finished_ = true;
   Flush();
   auto& gpu = *renderer_.gpu_;
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, gpu.fbo_ms);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, gpu.fbo_resolve);
-  glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // Resolve: average each pixel's samples into the single-sample framebuffer.
+  glBindFramebuffer(GL_FRAMEBUFFER, gpu.fbo_resolve);
+  glViewport(0, 0, width_, height_);
+  glDisable(GL_BLEND);
+  glDisable(GL_STENCIL_TEST);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(gpu.prog_resolve);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, gpu.tex_color_ms);
+  glUniform1i(glGetUniformLocation(gpu.prog_resolve, "u_ms"), 0);
+  glUniform1i(glGetUniformLocation(gpu.prog_resolve, "u_samples"), gpu.samples);
+  glBindVertexArray(gpu.vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_BLEND);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, gpu.fbo_resolve);
   Image img;
   img.width = width_;
   img.height = height_;
   img.pixels.resize(static_cast<size_t>(width_) * static_cast<size_t>(height_) * 4);
-  std::vector<uint8_t> raw(img.pixels.size());
+  raw_.resize(img.pixels.size());
+  std::vector<uint8_t>& raw = raw_;
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, raw.data());
   internal::CheckGl("Canvas::Finish");
   // GL's origin is the bottom-left corner: flip rows so that row 0 is the top.

@@ -135,6 +135,7 @@ class Canvas {
   int width_, height_;
   Batch batch_ = Batch::kNone;
   std::vector<float> vertices_;  // x, y, u, v, r, g, b, a
+  std::vector<uint8_t> raw_;     // read-back buffer (bottom row first)
   double point_size_ = 1;
   bool finished_ = false;
 };

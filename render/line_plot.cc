@@ -54,7 +54,14 @@ Image RenderLinePlot(Renderer& renderer, const std::vector<LineSeries>& series,
   for (const PlotEvent& e : events) marks.push_back({e.time, e.label});
   internal::DrawEvents(c, f, st, marks);
   c.StrokeRect(f.x0, f.y0, f.x1, f.y1, st.frame_w, internal::Ink());
-  internal::DrawLegend(c, f, st, legend);
+  std::vector<Vec2> data;
+  for (const LineSeries& s : series) {
+    const size_t stride = std::max<size_t>(1, s.x.size() / 2000);
+    for (size_t i = 0; i < s.x.size(); i += stride) {
+      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) data.push_back({f.X(s.x[i]), f.Y(s.y[i])});
+    }
+  }
+  internal::DrawLegend(c, f, st, legend, data);
   internal::DrawTitle(c, st, o.frame.title, o.frame.subtitle);
   return c.Finish();
 }

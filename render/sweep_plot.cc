@@ -62,7 +62,14 @@ Image RenderSweepPlot(Renderer& renderer, const std::vector<SweepSeries>& series
                                                 : internal::LegendMark::kMarker});
   }
   c.StrokeRect(f.x0, f.y0, f.x1, f.y1, st.frame_w, internal::Ink());
-  internal::DrawLegend(c, f, st, legend);
+  std::vector<Vec2> data;
+  for (const SweepSeries& s : series) {
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.mean[i])) continue;
+      for (double k : {-1.0, -0.5, 0.0, 0.5, 1.0}) data.push_back({f.X(s.x[i]), f.Y(s.mean[i] + k * s.stddev[i])});
+    }
+  }
+  internal::DrawLegend(c, f, st, legend, data);
   internal::DrawTitle(c, st, o.frame.title, o.frame.subtitle);
   return c.Finish();
 }

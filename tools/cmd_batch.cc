@@ -16,6 +16,9 @@
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "engine/scene_loader.h"
+#include "render/png_io.h"
+#include "render/renderer.h"
+#include "render/sweep_plot.h"
 #include "tools/batch/batch_plan.h"
 #include "tools/batch/interrupt.h"
 #include "tools/batch/merge.h"
@@ -85,15 +88,46 @@ void Report(const Manifest& manifest, const std::filesystem::path& results, cons
   }
 }
 
-// The [sweep.plot] curve: mean +- std of y per x over replicates, as sweep_curve.csv.
+// The [sweep.plot] curves: mean +- std of y per x over replicates (one curve per combination
+// of the other swept parameters), as sweep_curve.csv and sweep_plot.png.
 void WriteCurve(const Manifest& manifest, const std::filesystem::path& results) {
   if (manifest.plot_x.empty()) return;
   const ResultsTable table = BuildResultsTable(manifest, results);
-  const auto curve = SweepCurve(table, manifest.plot_x, manifest.plot_y,
-                                shoal::SourceLocation{manifest.sweep_file + " [sweep.plot]", 0, 0});
-  shoal::WriteFileAtomic(results / "sweep_curve.csv", CurveCsv(curve, manifest.plot_x, manifest.plot_y));
-  fmt::print(stderr, "batch: {} against {} ({} points) in {}\n", manifest.plot_y, manifest.plot_x,
-             curve.size(), (results / "sweep_curve.csv").string());
+  std::vector<std::string> group_by;
+  for (const std::string& p : manifest.parameters) {
+    if (p != manifest.plot_x) group_by.push_back(p);
+  }
+  const auto curves = SweepCurves(table, manifest.plot_x, manifest.plot_y, group_by,
+                                  shoal::SourceLocation{manifest.sweep_file + " [sweep.plot]", 0, 0});
+  shoal::WriteFileAtomic(results / "sweep_curve.csv", CurveCsv(curves, manifest.plot_x, manifest.plot_y));
+  std::vector<shoal::render::SweepSeries> series;
+  for (const LabelledCurve& c : curves) {
+    shoal::render::SweepSeries s;
+    s.label = c.label;
+    for (const CurvePoint& p : c.points) {
+      s.x.push_back(p.x);
+      s.mean.push_back(p.mean);
+      s.stddev.push_back(p.stddev);
+    }
+    series.push_back(std::move(s));
+  }
+  shoal::render::SweepPlotOptions options;
+  options.frame.title = fmt::format("{} against {}", manifest.plot_y, manifest.plot_x);
+  options.frame.subtitle = fmt::format("{}: mean and standard deviation over replicates",
+                                       std::filesystem::path(manifest.sweep_file).filename().string());
+  options.x_label = manifest.plot_x;
+  options.y_label = manifest.plot_y;
+  try {
+    shoal::render::Renderer renderer;
+    shoal::render::WritePng(results / "sweep_plot.png",
+                            shoal::render::RenderSweepPlot(renderer, series, options));
+    fmt::print(stderr, "batch: {} against {}: {} and {}\n", manifest.plot_y, manifest.plot_x,
+               (results / "sweep_curve.csv").string(), (results / "sweep_plot.png").string());
+  } catch (const std::exception& e) {
+    // The table is written; a missing plot must not hide it (but is reported).
+    fmt::print(stderr, "batch: sweep_plot.png not drawn: {} (the curve is in {})\n", e.what(),
+               (results / "sweep_curve.csv").string());
+  }
 }
 
 int RunMerge(const BatchOptions& o) {

@@ -163,33 +163,33 @@ PaperClaim Coll2Claim(const PaperClaimsOptions& options) {
     spec.to = 0.010;
     spec.num_values = 41;
     const RatioCurve c = Curve(spec);
-    // Find the e-range where every attempt is period 2 and the ratio decreases with e.
-    int lo = -1, hi = -1;
-    for (size_t k = 0; k < c.values.size(); ++k) {
-      if (c.not_period_two[k] == 0) {
-        if (lo < 0) lo = static_cast<int>(k);
-        hi = static_cast<int>(k);
-      } else if (lo >= 0) {
-        break;
-      }
+    // From the first e where every attempt is period 2, the range over which the mean ratio
+    // keeps decreasing strictly with e (the synchronised branch).
+    int lo = -1;
+    for (size_t k = 0; k < c.values.size() && lo < 0; ++k) {
+      if (c.not_period_two[k] == 0) lo = static_cast<int>(k);
     }
-    bool monotone = lo >= 0 && hi > lo;
-    for (int k = lo + 1; monotone && k <= hi; ++k) {
-      monotone = c.mean_ratio[static_cast<size_t>(k)] < c.mean_ratio[static_cast<size_t>(k - 1)];
+    int hi = lo;
+    while (lo >= 0 && hi + 1 < static_cast<int>(c.values.size()) &&
+           c.not_period_two[static_cast<size_t>(hi + 1)] == 0 &&
+           c.mean_ratio[static_cast<size_t>(hi + 1)] < c.mean_ratio[static_cast<size_t>(hi)]) {
+      ++hi;
     }
+    // At least 10 grid points (0.01 in e) of strictly monotone dependence.
+    const bool monotone = lo >= 0 && hi - lo >= 10;
     all_ok = all_ok && monotone;
     if (lo >= 0) {
       text += fmt::format(
-          "m={}: period 2 for e in [{:.3f}, {:.3f}], ratio {:.4f} -> {:.4f} ({}); ", m,
+          "m={}: ratio strictly decreasing from {:.4f} to {:.4f} for e in [{:.3f}, {:.3f}]{}; ",
+          m, c.mean_ratio[static_cast<size_t>(lo)], c.mean_ratio[static_cast<size_t>(hi)],
           c.values[static_cast<size_t>(lo)], c.values[static_cast<size_t>(hi)],
-          c.mean_ratio[static_cast<size_t>(lo)], c.mean_ratio[static_cast<size_t>(hi)],
-          monotone ? "strictly decreasing" : "NOT monotone");
+          hi + 1 < static_cast<int>(c.values.size()) ? ", not beyond" : "");
       row.values[fmt::format("m{}_e_lo", m)] = c.values[static_cast<size_t>(lo)];
       row.values[fmt::format("m{}_e_hi", m)] = c.values[static_cast<size_t>(hi)];
       row.values[fmt::format("m{}_ratio_at_e_lo", m)] = c.mean_ratio[static_cast<size_t>(lo)];
       row.values[fmt::format("m{}_ratio_at_e_hi", m)] = c.mean_ratio[static_cast<size_t>(hi)];
     } else {
-      text += fmt::format("m={}: no e with period 2 everywhere; ", m);
+      text += fmt::format("m={}: no e with period 2 in every attempt; ", m);
     }
     // e = -0.01 is the common point of fig:Coll1 and fig:Coll2.
     row.values[fmt::format("m{}_ratio_at_e_-0.01", m)] = c.mean_ratio[20];
@@ -197,9 +197,11 @@ PaperClaim Coll2Claim(const PaperClaimsOptions& options) {
   row.shoal_value = text;
   row.verdict = all_ok ? Verdict::kHoldsUnderReading : Verdict::kFails;
   row.reading = "The paper gives no e range: e in [-0.03, 0.01] in steps of 0.001, 100 attempts "
-                "each, same ratio definition as fig:Coll1. The ratio is a strictly monotone "
-                "function of e only inside the range where the devices synchronise in period "
-                "2, G = sum g^j in (-0.2565, 0.0661); outside it there is no single ratio.";
+                "each, same ratio definition as fig:Coll1. The mean ratio is a strictly "
+                "monotone function of e only on the synchronised branch: below it (G = sum g^j < "
+                "-0.2565) the synchronous 2-cycle is transversally unstable, and for e > ~0.003 "
+                "(m = 5) other period-2 cluster states are reached from some ICs, so the ratio "
+                "is no longer a function of e alone.";
   row.test = "PaperClaimsCollective.Coll2RatioAtFixedMMatchesSynchronousClosedForm";
   return row;
 }
@@ -313,7 +315,7 @@ std::vector<PaperClaim> MirrorClaims(const PaperClaimsOptions& options) {
               "3000 steps per attempt. 'Within ten steps' holds for the median at tol = 1e-2 "
               "(about 5% of the 2-cycle amplitude); at tol = 1e-6 it takes about twice as long. "
               "The paper states no tolerance.";
-  a.test = "PaperClaimsCollective.SyncWithoutMirrorDecaysWithTransverseMultiplier";
+  a.test = "PaperClaimsCollective.SyncStepsWithoutMirrorMatchIndependentSimulation";
 
   PaperClaim b;
   b.id = "collmirror-mirror-period-four";
@@ -330,7 +332,7 @@ std::vector<PaperClaim> MirrorClaims(const PaperClaimsOptions& options) {
   b.reading = "eq:coupl12 with gamma = 2, g~^j = g^j, mirror gain 2, mirror on from step 0; "
               "common period of all devices over the last 256 of 3000 steps. Period 4 is the "
               "majority outcome, not the only one.";
-  b.test = "PaperClaimsCollective.MirrorSyncManifoldCycleHasPeriodFour";
+  b.test = "PaperClaimsCollective.MirrorPeriodFourFractionMatchesIndependentSimulation, PaperClaimsCollective.MirrorSyncManifoldCycleHasPeriodFour";
 
   PaperClaim c;
   c.id = "collmirror-mirror-sync";
@@ -344,11 +346,12 @@ std::vector<PaperClaim> MirrorClaims(const PaperClaimsOptions& options) {
   c.values = {{"synced_attempts", on.synced}, {"sync_median_tol_1e-2", on.median_coarse}};
   c.verdict = on.synced == n && on.median_coarse <= 100 ? Verdict::kHolds : Verdict::kFails;
   c.reading = "Same model and tolerance as the row without mirror. The mirror term is common to "
-              "all devices, so differences between devices evolve with prod f'(x_k) over the "
-              "cycle; on the synchronous period-4 cycle this transverse multiplier exceeds 1 in "
-              "modulus, so the synchronous state is unstable and no tolerance makes the claim "
-              "hold.";
-  c.test = "PaperClaimsCollective.MirrorSyncManifoldCycleIsTransverselyUnstable";
+              "all devices, so differences between devices evolve with prod_k f'(x_k) over the "
+              "cycle; on the synchronous period-4 cycle this transverse multiplier is close to "
+              "-1 (between about -0.7 and -1.3 depending on the drawn gains), so synchrony is "
+              "marginal: most attempts end in two clusters on the same period-4 cycle, shifted "
+              "by two steps, and the attempts that do synchronise take longer than 80 steps.";
+  c.test = "PaperClaimsCollective.MirrorSyncFractionMatchesIndependentSimulation";
   return {a, b, c};
 }
 

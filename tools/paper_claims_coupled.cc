@@ -146,6 +146,9 @@ PaperClaim ScenarioClaim(const PaperClaimsOptions& options) {
     }
   }
   const double frac_div = static_cast<double>(diverged) / (spec.num_values * spec.attempts);
+  // Diverged fraction at the grid point k2 = 0 (index 40): the uncoupled maps.
+  int diverged_k2_0 = 0;
+  for (int a = 0; a < r.attempts; ++a) diverged_k2_0 += r.outcome[r.item(40, a)].ok() ? 0 : 1;
 
   // Largest Lyapunov exponent just past the Neimark-Sacker point: ~0 on an invariant circle.
   const osc::NetworkModel model(PairSpec(0.34));
@@ -171,8 +174,11 @@ PaperClaim ScenarioClaim(const PaperClaimsOptions& options) {
       100.0 * frac_div);
   c.values = {{"period2_lowest_k2", lowest_p2},   {"period2_highest_k2", highest_p2},
               {"period4_attempts_below", p4_below}, {"aperiodic_attempts_above", aperiodic_above},
-              {"lyapunov_k2_0.34", ly.exponent},    {"diverged_fraction", frac_div}};
-  const bool scenario = p4_below > 0 && bounded_above > 0 && aperiodic_above == bounded_above &&
+              {"lyapunov_k2_0.34", ly.exponent},    {"diverged_fraction", frac_div},
+              {"diverged_fraction_k2_0", static_cast<double>(diverged_k2_0) / r.attempts}};
+  // Past a Neimark-Sacker point most orbits lie on an invariant circle (aperiodic, exponent
+  // ~0); mode-locked windows give some periodic ones, hence "most", not "all".
+  const bool scenario = p4_below > 0 && bounded_above > 0 && 2 * aperiodic_above > bounded_above &&
                         std::abs(ly.exponent) < 1e-3;
   c.verdict = scenario ? Verdict::kHoldsUnderReading : Verdict::kFails;
   c.reading = "m = 2 ring with k2 coupling. The scenarios are as stated, but initial conditions "

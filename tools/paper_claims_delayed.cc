@@ -132,10 +132,7 @@ DiagramOnsets Onsets(const PaperClaimsOptions& options, double k3, double k4) {
       const auto& o = r.orbit[r.item(k, a)];
       if (!r.outcome[r.item(k, a)].ok()) continue;
       if (o.kind == osc::OrbitKind::kPeriodic && o.period >= 2) ++p2;
-      if ((o.kind == osc::OrbitKind::kPeriodic && o.period >= 4) ||
-          o.kind == osc::OrbitKind::kAperiodic) {
-        ++p4;
-      }
+      if (o.kind == osc::OrbitKind::kPeriodic && o.period >= 4) ++p4;
     }
     const double v = r.values[static_cast<size_t>(k)];
     if (on.period2 < 0 && 2 * p2 > r.attempts) on.period2 = v;
@@ -160,7 +157,7 @@ PaperClaim BfDelayClaim(const PaperClaimsOptions& options, bool first_figure) {
   c.shoal_value = fmt::format(
       "first period doubling alpha = {:.6f} ({}) vs {:.6f} without delay; second alpha = "
       "{:.6f} ({}) vs {:.6f}; diagram (ICs in [0, 0.1], step 0.001): period 2 from {:.3f}, "
-      "period >= 4 from {:.3f}",
+      "period >= 4 from {:.3f} (majority of 4 attempts)",
       pd1.parameter, ToString(pd1.type), pd1_0.parameter, pd2.parameter, ToString(pd2.type),
       pd2_0.parameter, on.period2, on.period4);
   // 1e-3: one diagram grid step; the analytic points are exact to ~1e-12.
@@ -301,6 +298,7 @@ PaperClaim K4RangeClaim(const PaperClaimsOptions& options) {
     for (const auto& [p, n] : seen) text += fmt::format(" period {} x {}", p, n);
     text += "; ";
     values[fmt::format("k3_{}_period4_points", k3)] = seen.count(4) ? seen[4] : 0;
+    values[fmt::format("k3_{}_period1_points", k3)] = seen.count(1) ? seen[1] : 0;
     // Where period 4 does occur: the largest k4 <= 0 with period 4 (scan [-0.4, 0]).
     const KScan neg = Scan(options, osc::SweepParameter::kK4, k3, 0.0, -0.4, 0.0, 41);
     double top = -1.0;

@@ -106,13 +106,27 @@ void HaloText(Canvas& c, double x, double y, const std::string& text, int px, Co
   c.Text(x, y, text, px, ink, h, v);
 }
 
-void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<LegendEntry>& entries) {
+void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<LegendEntry>& entries,
+                const std::vector<Vec2>& data) {
   if (entries.empty()) return;
   const double pad = s.tick_px * 0.6, line_len = s.tick_px * 2.0, row = s.tick_px * 1.5;
   double text_w = 0;
   for (const auto& e : entries) text_w = std::max(text_w, c.MeasureText(e.label, s.tick_px).width);
   const double w = pad * 3 + line_len + text_w, h = pad * 2 + row * static_cast<double>(entries.size());
-  const double x0 = std::round(f.x1 - w - 10), y0 = std::round(f.y0 + 10);
+  const double xs[2] = {std::round(f.x1 - w - 10), std::round(f.x0 + 10)};
+  const double ys[2] = {std::round(f.y0 + 10), std::round(f.y1 - h - 10)};
+  double x0 = xs[0], y0 = ys[0];
+  long best = -1;
+  for (int corner : {0, 1, 2, 3}) {  // TR, TL, BR, BL
+    const double cx = xs[corner % 2], cy = ys[corner / 2];
+    long hits = 0;
+    for (const Vec2& p : data) hits += p.x >= cx && p.x <= cx + w && p.y >= cy && p.y <= cy + h;
+    if (best < 0 || hits < best) {
+      best = hits;
+      x0 = cx;
+      y0 = cy;
+    }
+  }
   c.FillRect(x0, y0, x0 + w, y0 + h, Color{1, 1, 1, 0.88f});
   c.StrokeRect(x0, y0, x0 + w, y0 + h, 1.0, Color::Hex(0xb0b0b0));
   for (size_t i = 0; i < entries.size(); ++i) {

@@ -49,8 +49,10 @@ struct LegendEntry {
   Color color;
   LegendMark mark = LegendMark::kLine;
 };
-// Legend box in the top-right corner inside the frame.
-void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<LegendEntry>& entries);
+// Legend box inside the frame, in the corner (top-right, top-left, bottom-right, bottom-left,
+// in that order of preference) that covers the fewest of the `data` points [px].
+void DrawLegend(Canvas& c, const Frame& f, const Style& s, const std::vector<LegendEntry>& entries,
+                const std::vector<Vec2>& data = {});
 
 // Sensible data range: [lo, hi] padded by `pad` of the span (or +-0.5 when empty).
 void PadRange(double* lo, double* hi, double pad);

@@ -34,13 +34,18 @@ void DrawColorBar(Canvas& c, double x0, double y0, double x1, double y1, const C
   }
   c.Text(x1 + tick_len + 10 + max_w, 0.5 * (y0 + y1), q.symbol + " [" + q.unit + "]", s.label_px,
          ink, HAlign::kCenter, VAlign::kTop, true);
-  // The scale kind under the bar.
-  std::string note;
-  if (scale.kind() == ScaleKind::kSymLog) note = "symlog, linear within ±" + FormatTick(scale.linthresh(), 0);
-  if (scale.kind() == ScaleKind::kLog) note = "log scale";
-  if (!note.empty()) {
-    c.Text(c.width() - 4, y1 + s.tick_px * 0.5, note, std::max(9, s.tick_px - 2),
-           Color::Hex(0x555555), HAlign::kRight, VAlign::kTop);
+  // The scale kind under the bar, in two short lines.
+  std::string note1, note2;
+  if (scale.kind() == ScaleKind::kSymLog) {
+    note1 = "symlog,";
+    note2 = "linear within ±" + FormatTick(scale.linthresh(), 0);
+  }
+  if (scale.kind() == ScaleKind::kLog) note1 = "log scale";
+  const int note_px = std::max(9, s.tick_px - 2);
+  const Color grey = Color::Hex(0x555555);
+  if (!note1.empty()) c.Text(x0, y1 + s.tick_px * 0.5, note1, note_px, grey, HAlign::kLeft, VAlign::kTop);
+  if (!note2.empty()) {
+    c.Text(x0, y1 + s.tick_px * 0.5 + note_px * 1.3, note2, note_px, grey, HAlign::kLeft, VAlign::kTop);
   }
 }
 

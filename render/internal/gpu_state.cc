@@ -90,6 +90,29 @@ void main() {
   o_color = vec4(min(c, vec3(1.0)), v_color.a);
 })";
 
+// Box-filter resolve of the multisampled colour texture: one full-screen triangle.
+constexpr const char* kVsResolve = R"(#version 450 core
+void main() {
+  vec2 p = vec2((gl_VertexID == 1) ? 3.0 : -1.0, (gl_VertexID == 2) ? 3.0 : -1.0);
+  gl_Position = vec4(p, 0.0, 1.0);
+})";
+
+constexpr const char* kFsResolve = R"(#version 450 core
+uniform sampler2DMS u_ms;
+uniform int u_samples;
+out vec4 o_color;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  if (u_samples == 4) {  // the common case, unrolled
+    o_color = 0.25 * (texelFetch(u_ms, p, 0) + texelFetch(u_ms, p, 1) + texelFetch(u_ms, p, 2) +
+                      texelFetch(u_ms, p, 3));
+    return;
+  }
+  vec4 sum = vec4(0.0);
+  for (int i = 0; i < u_samples; ++i) sum += texelFetch(u_ms, p, i);
+  o_color = sum / float(u_samples);
+})";
+
 GLuint Compile(GLenum type, const char* src) {
   const GLuint s = glCreateShader(type);
   glShaderSource(s, 1, &src, nullptr);
@@ -136,6 +159,7 @@ void GpuState::Init(int requested_samples) {
   prog_text = Link(kVs2d, kFsText);
   prog_field = Link(kVs2d, kFsField);
   prog_mesh = Link(kVsMesh, kFsMesh);
+  prog_resolve = Link(kVsResolve, kFsResolve);
 
   glGenVertexArrays(1, &vao);
   glGenBuffers(1, &vbo);
@@ -186,6 +210,9 @@ void GpuState::Init(int requested_samples) {
 
   GLint max_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  GLint max_texture_samples = 1;
+  glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &max_texture_samples);
+  max_samples = std::min(max_samples, max_texture_samples);
   samples = std::clamp(requested_samples, 1, std::max(1, static_cast<int>(max_samples)));
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -196,20 +223,21 @@ void GpuState::EnsureTargets(int w, int h) {
   if (w == target_w && h == target_h) return;
   if (fbo_ms != 0) {
     glDeleteFramebuffers(1, &fbo_ms);
-    glDeleteRenderbuffers(1, &rb_color_ms);
+    glDeleteTextures(1, &tex_color_ms);
     glDeleteRenderbuffers(1, &rb_depth_ms);
     glDeleteFramebuffers(1, &fbo_resolve);
     glDeleteRenderbuffers(1, &rb_color);
   }
   glGenFramebuffers(1, &fbo_ms);
-  glGenRenderbuffers(1, &rb_color_ms);
+  glGenTextures(1, &tex_color_ms);
   glGenRenderbuffers(1, &rb_depth_ms);
-  glBindRenderbuffer(GL_RENDERBUFFER, rb_color_ms);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, w, h);
+  glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, tex_color_ms);
+  glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, GL_RGBA8, w, h, GL_TRUE);
   glBindRenderbuffer(GL_RENDERBUFFER, rb_depth_ms);
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH24_STENCIL8, w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE,
+                         tex_color_ms, 0);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, rb_depth_ms);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
     throw NumericalError("multisampled framebuffer " + std::to_string(w) + "x" + std::to_string(h) +
@@ -232,7 +260,7 @@ void GpuState::EnsureTargets(int w, int h) {
 void GpuState::Destroy() {
   if (fbo_ms != 0) {
     glDeleteFramebuffers(1, &fbo_ms);
-    glDeleteRenderbuffers(1, &rb_color_ms);
+    glDeleteTextures(1, &tex_color_ms);
     glDeleteRenderbuffers(1, &rb_depth_ms);
     glDeleteFramebuffers(1, &fbo_resolve);
     glDeleteRenderbuffers(1, &rb_color);
@@ -245,7 +273,7 @@ void GpuState::Destroy() {
   glDeleteBuffers(1, &mesh_vbo);
   glDeleteVertexArrays(1, &vao);
   glDeleteVertexArrays(1, &mesh_vao);
-  for (GLuint p : {prog_solid, prog_text, prog_field, prog_mesh}) glDeleteProgram(p);
+  for (GLuint p : {prog_solid, prog_text, prog_field, prog_mesh, prog_resolve}) glDeleteProgram(p);
 }
 
 }  // namespace shoal::render::internal

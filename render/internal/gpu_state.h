@@ -17,7 +17,8 @@ struct GpuState {
   GLuint cmap_tex[2] = {0, 0};  // indexed by ColormapKind
   GLuint data_tex = 0;
   GLuint mask_tex = 0;  // R8 coverage images (Canvas::AlphaImage)
-  GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth_ms = 0;
+  GLuint fbo_ms = 0, tex_color_ms = 0, rb_depth_ms = 0;  // colour: multisample texture
+  GLuint prog_resolve = 0;  // averages the samples (faster than llvmpipe's resolve blit)
   GLuint fbo_resolve = 0, rb_color = 0;
   int target_w = 0, target_h = 0;
   int samples = 1;

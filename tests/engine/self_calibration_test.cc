@@ -9,7 +9,7 @@
 namespace shoal::engine {
 namespace {
 
-SelfCalibrationSetup Setup() {
+SelfCalibrationSetup PaperLikeSetup() {
   SelfCalibrationSetup s;
   s.device.alpha = 3.1;
   s.x0 = 0.1;
@@ -33,7 +33,7 @@ SelfCalibrationSetup Setup() {
 // output just after the step to V_a, sampled d later, is (V_a - V_b) e^{-d/tau} / (1 + q),
 // q = e^{-h/tau} (geometric series of the decays), and the mirror image after the step down.
 TEST(SelfCalibration, SignDependentK1RecoversTheAsymmetricGain) {
-  const SelfCalibrationSetup s = Setup();
+  const SelfCalibrationSetup s = PaperLikeSetup();
   const SelfCalibrationResult r = SelfCalibrate(s);
   // The period-2 orbit of x' = x (2 - 3.1 x - 3.1): x = (r - sqrt...) from the logistic map,
   // via the conjugacy y = x + (a - 1)/a of the r = 3.1 logistic 2-cycle.
@@ -58,7 +58,7 @@ TEST(SelfCalibration, SignDependentK1RecoversTheAsymmetricGain) {
 }
 
 TEST(SelfCalibration, SingleStrategyFitsOneLeastSquaresK1) {
-  SelfCalibrationSetup s = Setup();
+  SelfCalibrationSetup s = PaperLikeSetup();
   s.receiver.gain_positive = s.receiver.gain_negative = 1.0;
   s.strategy = CalibrationStrategy::kSingle;
   const SelfCalibrationResult single = SelfCalibrate(s);
@@ -72,7 +72,7 @@ TEST(SelfCalibration, SingleStrategyFitsOneLeastSquaresK1) {
 }
 
 TEST(SelfCalibration, IdealCouplingReturnsTheSelfGain) {
-  SelfCalibrationSetup s = Setup();
+  SelfCalibrationSetup s = PaperLikeSetup();
   s.ideal = true;
   s.ideal_gain = 0.137;
   const SelfCalibrationResult r = SelfCalibrate(s);

@@ -6,16 +6,21 @@
 // the symmetry planes of the full problem (zero normal current = mirror symmetry), so the
 // 64 x 32 x 32 grid stands for a 64^3 domain. Sources on the edge get the clamped stencil,
 // which is the mirrored trilinear stencil: current I in the quarter is 4 I in full space.
-// The perturbation is (with sphere) - (without), both solved on the same grid.
+// The perturbation is (with sphere) - (without), both solved on the same grid. Both drives
+// are odd under the reflection x -> 2 x_c - x (as are grid and sphere), so the perturbation
+// is odd up to the constant the ground tie adds; it is read as (p(x) - p(x'))/2 with x' the
+// mirror point, which removes that constant.
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
+#include "tests/field/internal/neumann_box_green.h"
 
 namespace shoal::field {
 namespace {
@@ -33,11 +38,13 @@ double Legendre(int n, double x) { return std::legendre(n, x); }
 
 // Perturbation of a unit point source at distance b on direction u_s, at point p (r > a):
 // sum_n n (s0 - s1) / (n s1 + (n + 1) s0) a^{2n+1} / (b^{n+1} r^{n+1}) P_n(cos gamma) / (4 pi s0).
-double SourcePerturbation(double sigma1, const Eigen::Vector3d& source, const Eigen::Vector3d& p) {
+// Terms n >= n_min only.
+double SourcePerturbation(double sigma1, const Eigen::Vector3d& source, const Eigen::Vector3d& p,
+                          int n_min) {
   const double r = p.norm(), b = source.norm();
   const double c = p.dot(source) / (r * b);
   double sum = 0;
-  for (int n = 1; n <= 60; ++n) {
+  for (int n = n_min; n <= 60; ++n) {
     sum += n * (kSigma0 - sigma1) / (n * sigma1 + (n + 1) * kSigma0) *
            std::pow(kA, 2 * n + 1) / std::pow(b * r, n + 1) * Legendre(n, c);
   }
@@ -54,9 +61,48 @@ struct Sample {
 };
 
 const std::vector<Sample> kUniformSamples = {{1.25, 0}, {1.5, 0}, {2, 0}, {3, 0},
-                                             {1.5, 45}, {2, 45}, {1.5, 135}, {1.5, 180}};
-const std::vector<Sample> kSourceSamples = {{1.5, 45}, {1.5, 90}, {1.5, 135}, {2.5, 60},
-                                            {2.5, 90}, {1.25, 90}};
+                                             {1.25, 45}, {1.5, 45}, {2, 45}, {1.5, 70}};
+const std::vector<Sample> kSourceSamples = {{1.25, 30}, {1.5, 45}, {1.5, 60}, {2.5, 60},
+                                            {1.25, 80}, {3, 30}};
+
+// Walls. The free-space closed forms are corrected for the tank's walls where that is
+// not negligible, with the quarter box's Neumann Green's function G_q (a source on the edge
+// is 4 coincident mirror sources: a full-space unit source is G_q / 4):
+// - the sphere's dipole response (moment p, potential p cos(theta) / (4 pi r^2) in free space)
+//   radiates with the walls' images: sigma0 p d/dx' G_q(x, x_c) / 4;
+// - those images act back on the sphere (re-polarisation): p = 4 pi K a^3 (E + alpha p),
+//   alpha = the image field at the centre per unit moment;
+// - for the point sources, the incident field E at the centre is taken from G_q (the
+//   sources' wall images add a nearly uniform ~5% there); the n >= 2 terms of the Legendre
+//   series stay free-space (their image corrections are O((a / 52 h)^5)).
+
+// Potential of a unit dipole (moment 1 along x at the centre) with the walls' images.
+double BoxDipole(const Eigen::Vector3d& p_W) {
+  constexpr double kStep = 1e-4;  // [m] central difference of the smooth G in x'
+  const Eigen::Vector3d c(kXc, 0, 0), dx(kStep, 0, 0);
+  const double dg = (testing::NeumannBoxGreen(kTank, kSigma0, p_W, c + dx) -
+                     testing::NeumannBoxGreen(kTank, kSigma0, p_W, c - dx)) / (2 * kStep);
+  return kSigma0 * dg / 4;
+}
+
+// Image field at the centre per unit dipole moment (x component).
+double ImageFieldPerMoment() {
+  constexpr double kEps = 0.02;  // [m] the image potential is smooth over the sphere
+  auto image = [](double dx) {
+    return BoxDipole({kXc + dx, 0, 0}) - (dx > 0 ? 1 : -1) / (4 * std::numbers::pi * dx * dx);
+  };
+  return -(image(kEps) - image(-kEps)) / (2 * kEps);
+}
+
+// Self-consistent dipole moment of the sphere in the incident field e_x at its centre.
+double DipoleMoment(double k, double e_x) {
+  const double polarisability = 4 * std::numbers::pi * k * kA * kA * kA;
+  return polarisability * e_x / (1 - polarisability * ImageFieldPerMoment());
+}
+
+double UniformFieldReference(double e0, double k, const Eigen::Vector3d& p_W) {
+  return DipoleMoment(k, e0) * BoxDipole(p_W);
+}
 
 struct Potentials {
   Eigen::MatrixXd with_insulator, with_conductor, without;  // columns: bar, dipole
@@ -65,7 +111,9 @@ struct Potentials {
 class Spheres : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    solver_ = new FieldSolver(testing::TankSpec(kTank, kH, kSigma0));
+    FieldSpec spec = testing::TankSpec(kTank, kH, kSigma0);
+    if (getenv("STAIR")) spec.raster.method = RasterMethod::kStaircase;
+    solver_ = new FieldSolver(spec);
     solver_->Update({});
     const Grid& g = solver_->model().grid;
     Eigen::MatrixXd q = Eigen::MatrixXd::Zero(g.num_cells(), 2);
@@ -84,13 +132,17 @@ class Spheres : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete solver_; }
 
-  // Numerical perturbation at p for drive column `col`.
+  // Numerical perturbation at p for drive column `col`: odd part about x = x_c.
   static double Perturbation(const Eigen::MatrixXd& with, int col, const Eigen::Vector3d& p) {
-    double v = 0;
-    for (auto [c, w] : solver_->Stencil(testing::At("p", p)).terms) {
-      v += w * (with(c, col) - phi_.without(c, col));
-    }
-    return v;
+    auto read = [&](const Eigen::Vector3d& q) {
+      double v = 0;
+      for (auto [c, w] : solver_->Stencil(testing::At("p", q)).terms) {
+        v += w * (with(c, col) - phi_.without(c, col));
+      }
+      return v;
+    };
+    const Eigen::Vector3d mirror(2 * kXc - p.x(), p.y(), p.z());
+    return 0.5 * (read(p) - read(mirror));
   }
 
   // Max over samples of |num - exact| / |exact amplitude at that radius|, uniform field.
@@ -101,10 +153,13 @@ class Spheres : public ::testing::Test {
     for (const Sample& s : kUniformSamples) {
       const Eigen::Vector3d pc = s.p_C();
       const double r = pc.norm();
-      const double exact = e0 * k * kA * kA * kA * (pc.x() / r) / (r * r);
+      const double exact = UniformFieldReference(e0, k, s.p_W());
       const double amplitude = e0 * std::abs(k) * kA * kA * kA / (r * r);
       const double err = (Perturbation(with, 0, s.p_W()) - exact) / amplitude;
-      if (print) std::printf("  r/a %.2f theta %5.1f: perturbation %+.5e V, error %+.2e\n", s.r_over_a, s.theta_deg, exact, err);
+      if (print) {
+        std::printf("  r/a %.2f theta %5.1f: perturbation %+.5e V, error %+.2e\n", s.r_over_a,
+                    s.theta_deg, exact, err);
+      }
       worst = std::max(worst, std::abs(err));
     }
     return worst;
@@ -113,18 +168,32 @@ class Spheres : public ::testing::Test {
   static double SourceError(const Eigen::MatrixXd& with, double sigma1, bool print) {
     const Eigen::Vector3d src(kB, 0, 0), snk(-kB, 0, 0);
     const double full = 4 * kSourceCurrent;
+    const double k = (sigma1 - kSigma0) / (sigma1 + 2 * kSigma0);
+    // Incident field at the centre with the walls, from the quarter-box potential.
+    constexpr double kEps = 2e-3;  // [m]; O((kEps / b)^2) ~ 3e-4 difference error
+    auto incident = [](double x) {
+      const Eigen::Vector3d p(x, 0, 0);
+      return kSourceCurrent * (testing::NeumannBoxGreen(kTank, kSigma0, p, {kXc + kB, 0, 0}) -
+                               testing::NeumannBoxGreen(kTank, kSigma0, p, {kXc - kB, 0, 0}));
+    };
+    const double e_x = -(incident(kXc + kEps) - incident(kXc - kEps)) / (2 * kEps);
+    const double moment = DipoleMoment(k, e_x);
     std::vector<double> exact, num;
     double scale = 0;
     for (const Sample& s : kSourceSamples) {
-      exact.push_back(full * (SourcePerturbation(sigma1, src, s.p_C()) -
-                              SourcePerturbation(sigma1, snk, s.p_C())));
+      exact.push_back(full * (SourcePerturbation(sigma1, src, s.p_C(), 2) -
+                              SourcePerturbation(sigma1, snk, s.p_C(), 2)) +
+                      moment * BoxDipole(s.p_W()));
       num.push_back(Perturbation(with, 1, s.p_W()));
       scale = std::max(scale, std::abs(exact.back()));
     }
     double worst = 0;
     for (size_t i = 0; i < exact.size(); ++i) {
       const double err = (num[i] - exact[i]) / scale;
-      if (print) std::printf("  r/a %.2f theta %5.1f: perturbation %+.5e V, error %+.2e\n", kSourceSamples[i].r_over_a, kSourceSamples[i].theta_deg, exact[i], err);
+      if (print) {
+        std::printf("  r/a %.2f theta %5.1f: perturbation %+.5e V, error %+.2e\n",
+                    kSourceSamples[i].r_over_a, kSourceSamples[i].theta_deg, exact[i], err);
+      }
       worst = std::max(worst, std::abs(err));
     }
     return worst;

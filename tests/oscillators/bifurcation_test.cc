@@ -97,7 +97,7 @@ TEST(Bifurcation, DistinctValuesDoubleAtThePeriodDoublings) {
     for (int a = 0; a < spec.attempts; ++a) {
       EXPECT_EQ(r.orbit[r.item(k, a)].period, expected[k]) << "alpha " << r.values[k];
       std::set<long> distinct;
-      for (int q = 0; q < spec.record; ++q) distinct.insert(std::lround(r.sample(k, a, q) * 1e8));
+      for (double v : r.series(k, a)) distinct.insert(std::lround(v * 1e8));
       EXPECT_EQ(static_cast<int>(distinct.size()), expected[k]);
     }
   }

@@ -8,6 +8,7 @@
 #include "oscillators/bifurcation.h"
 #include "oscillators/clocked_network.h"
 #include "oscillators/network.h"
+#include "oscillators/validation.h"
 
 namespace shoal::osc {
 namespace {
@@ -81,6 +82,15 @@ TEST(Validation, UnknownEnumNameListsAllowedNames) {
   EXPECT_THAT(MessageOf([] { ParseSweepParameter("beta"); }),
               HasSubstr("parameter = 'beta'; must be one of: alpha, k2, k3, k4, e, m, gamma"));
   EXPECT_THAT(MessageOf([] { ParseUpdateKind("parallel"); }), HasSubstr("sync, async-sequential"));
+}
+
+TEST(Validation, GenericIsValidReportsTheMessage) {
+  DacMapping dac;
+  dac.bits = 40;
+  std::string why;
+  EXPECT_FALSE(IsValid(dac, &why, "hardware.dac"));
+  EXPECT_THAT(why, HasSubstr("hardware.dac.bits = 40; must be an integer in [2, 24]"));
+  EXPECT_TRUE(IsValid(DacMapping{}));
 }
 
 }  // namespace

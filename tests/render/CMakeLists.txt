@@ -16,3 +16,8 @@ shoal_add_test(shoal_render_tests
     ticks_test.cc
     test_support.cc
   LIBS shoal_render)
+
+# The example pictures of docs/rendering.md (not a test): shoal_render_examples docs/img
+add_executable(shoal_render_examples make_examples.cc)
+target_include_directories(shoal_render_examples PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(shoal_render_examples PRIVATE shoal_render)
