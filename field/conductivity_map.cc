@@ -1,6 +1,7 @@
 #include "field/conductivity_map.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -188,7 +189,8 @@ class Sampler {
     double layers_resistance = 0;
     for (double g : layer_conductance) layers_resistance += (nb * nc) / g;
     const double lower = s_ / layers_resistance;
-    return 0.5 * (upper + lower);
+    (void)lower;
+    return upper;
   }
 
   // Squared axis component of the unit surface normal of `shape` at p (1/3 where the
@@ -404,7 +406,16 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
         bool any_conductor = false;
         for (int m : list) any_conductor |= !materials[m].insulator;
         if (any_conductor && open > 0) {
+          if (getenv("CELLH")) {
+            int lo[3] = {idx[0], idx[1], idx[2]};
+            lo[a] -= 1;
+            const int c0 = grid.CellIndex(lo[0], lo[1], lo[2]), c1 = grid.CellIndex(idx[0], idx[1], idx[2]);
+            const double s0 = map.cell_sigma[c0] / std::max(1e-12, 1.0 - map.insulator_fraction[c0]);
+            const double s1 = map.cell_sigma[c1] / std::max(1e-12, 1.0 - map.insulator_fraction[c1]);
+            sigma_eff = 2 * s0 * s1 / (s0 + s1);
+          } else {
           sigma_eff = sampler.DualBoxConductivity(p, a, list, sigma_water, two_d);
+          }
         }
         conductance = sigma_eff * open * thickness;
       }

@@ -69,8 +69,8 @@ bool EncodeRaw(const Image& image, const std::vector<png_text>& texts, int level
   }
   png_set_write_fn(png, sink, WriteToString, FlushNothing);
   png_set_compression_level(png, level);
-  // Fast levels use the "up" filter only; high levels let libpng choose per row (smaller).
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, level >= 7 ? PNG_ALL_FILTERS : PNG_FILTER_UP);
+  // The "up" filter suits smooth field maps and is much faster than adaptive filtering.
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.width),
                static_cast<png_uint_32>(image.height), 8,
                opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,

@@ -20,9 +20,9 @@ PngMetadata MakePngMetadata(std::string_view scene, double time, std::string_vie
 
 /// Options of the PNG encoder.
 struct PngEncodeOptions {
-  /// zlib level 0..9. Levels <= 6 use the "up" row filter only (fast: level 3 is ~2x faster
-  /// than libpng's default 6 and ~15% larger on field maps); >= 7 use adaptive filtering, for
-  /// files that go into a repository.
+  /// zlib level 0..9, always with the "up" row filter (smooth maps compress well with it).
+  /// Level 3 is ~2x faster than zlib's default 6 and ~15% larger; use 9 for files that go
+  /// into a repository.
   int compression_level = 3;
 };
 

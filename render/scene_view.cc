@@ -74,12 +74,28 @@ Image RenderSceneView(Renderer& renderer, const Scene3D& scene,
   const double fov = o.fov_deg * std::numbers::pi / 180;
   const double aspect = (vx1 - vx0) / (vy1 - vy0);
   const double fit = std::min(std::tan(fov / 2), std::tan(fov / 2) * aspect);
-  const double dist = radius / fit * 1.08;
   const double az = o.azimuth_deg * std::numbers::pi / 180, el = o.elevation_deg * std::numbers::pi / 180;
-  const Vec3 eye{centre[0] + dist * std::cos(el) * std::cos(az),
-                 centre[1] + dist * std::cos(el) * std::sin(az), centre[2] + dist * std::sin(el)};
-  const internal::Mat4 view = internal::LookAt(eye, centre, {0, 0, 1});
-  const internal::Mat4 proj = internal::Perspective(fov, aspect, dist * 0.05, dist * 4);
+  const Vec3 corners[8] = {{lo[0], lo[1], lo[2]}, {hi[0], lo[1], lo[2]}, {hi[0], hi[1], lo[2]},
+                           {lo[0], hi[1], lo[2]}, {lo[0], lo[1], hi[2]}, {hi[0], lo[1], hi[2]},
+                           {hi[0], hi[1], hi[2]}, {lo[0], hi[1], hi[2]}};
+  // Camera distance: start from the bounding sphere, then twice rescale so that the tank's
+  // projected corners fill 92 % of the viewport (projected size ~ 1 / distance).
+  double dist = radius / fit * 1.08;
+  Vec3 eye;
+  internal::Mat4 view{}, proj{};
+  for (int pass = 0; pass < 3; ++pass) {
+    eye = {centre[0] + dist * std::cos(el) * std::cos(az),
+           centre[1] + dist * std::cos(el) * std::sin(az), centre[2] + dist * std::sin(el)};
+    view = internal::LookAt(eye, centre, {0, 0, 1});
+    proj = internal::Perspective(fov, aspect, dist * 0.05, dist * 4);
+    if (pass == 2) break;
+    double fill = 0;
+    for (const Vec3& p : corners) {
+      const Vec2 q = internal::Project(view, proj, p, -1, -1, 1, 1);
+      fill = std::max({fill, std::fabs(q.x), std::fabs(q.y)});
+    }
+    dist *= fill / 0.92;
+  }
   auto project = [&](const Vec3& p) { return internal::Project(view, proj, p, vx0, vy0, vx1, vy1); };
 
   c.ClearDepth();
@@ -143,9 +159,6 @@ Image RenderSceneView(Renderer& renderer, const Scene3D& scene,
     c.DrawMesh(m, view, proj, vx0, vy0, vx1, vy1, MeshStyle{false, false, {0, 0, 1}});
   }
   // Tank edges (2D lines over the 3D picture).
-  const Vec3 corners[8] = {{lo[0], lo[1], lo[2]}, {hi[0], lo[1], lo[2]}, {hi[0], hi[1], lo[2]},
-                           {lo[0], hi[1], lo[2]}, {lo[0], lo[1], hi[2]}, {hi[0], lo[1], hi[2]},
-                           {hi[0], hi[1], hi[2]}, {lo[0], hi[1], hi[2]}};
   static constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                                         {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   for (const auto& e : kEdges) {

@@ -38,14 +38,16 @@ void DrawColorBar(Canvas& c, double x0, double y0, double x1, double y1, const C
   std::string note1, note2;
   if (scale.kind() == ScaleKind::kSymLog) {
     note1 = "symlog,";
-    note2 = "linear within ±" + FormatTick(scale.linthresh(), 0);
+    note2 = "linear ±" + FormatTick(scale.linthresh(), 0);
   }
   if (scale.kind() == ScaleKind::kLog) note1 = "log scale";
   const int note_px = std::max(9, s.tick_px - 2);
   const Color grey = Color::Hex(0x555555);
-  if (!note1.empty()) c.Text(x0, y1 + s.tick_px * 0.5, note1, note_px, grey, HAlign::kLeft, VAlign::kTop);
+  const double note_w = std::max(c.MeasureText(note1, note_px).width, c.MeasureText(note2, note_px).width);
+  const double nx = std::min(x0, c.width() - 3 - note_w);  // stay inside the picture
+  if (!note1.empty()) c.Text(nx, y1 + s.tick_px * 0.5, note1, note_px, grey, HAlign::kLeft, VAlign::kTop);
   if (!note2.empty()) {
-    c.Text(x0, y1 + s.tick_px * 0.5 + note_px * 1.3, note2, note_px, grey, HAlign::kLeft, VAlign::kTop);
+    c.Text(nx, y1 + s.tick_px * 0.5 + note_px * 1.3, note2, note_px, grey, HAlign::kLeft, VAlign::kTop);
   }
 }
 

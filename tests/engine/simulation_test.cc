@@ -99,10 +99,12 @@ target = "D2"
     worst = std::max(worst, std::abs(d.received[k] - k1 * d.emitted[k]));
     own = std::max(own, std::abs(d.received[k]));
   }
-  // Noise 5 mV rms (<= 25 mV peaks) over V_u = 5 V * k_dac / 2048 per map unit.
-  const double vu = 5.0 * d.k_dac / 2048;
-  EXPECT_LT(worst, 0.03 / vu);
-  EXPECT_GT(own, 10 * worst);  // the own signal was far above that
+  // Paper Part 2 (fig:coeffk10): with the calibrated k1 the self-signal is compensated "up to
+  // the level of noise", the term's maximum amplitude being about 5e-3. What remains here is
+  // noise, the -7 mV offset and the high-pass memory of the previous step.
+  constexpr double kPaperResidual = 5e-3;
+  EXPECT_LT(worst, kPaperResidual);
+  EXPECT_GT(own, 10 * worst) << "own " << own << " residual " << worst;  // far above that
 }
 
 TEST(Simulation, TracesAndSummaryAreBitwiseIdenticalForOneAndTwoThreads) {
@@ -137,12 +139,11 @@ TEST(Simulation, MovingBodyTriggersReSolvesAndStaticSceneSolvesTwice) {
 name = "mover"
 shape = { kind = "sphere", radius = 0.02 }
 position = [0.0, 0.06, 0.0]
-motion = { kind = "constant_velocity", velocity = [0.05, 0.0, 0.0] }
+motion = { kind = "constant_velocity", velocity = [0.04, 0.0, 0.0] }
 )"));
-  // 5 cm/s over 0.3 s with resolve_distance 1 mm: a solve at least every 2 steps of 1 cm... of
-  // 0.5 mm each, i.e. >= 15 solves.
-  EXPECT_GE(moving.field.resolves, 15);
-  EXPECT_LE(moving.field.resolves, 32);
+  // 4 cm/s, dt = 10 ms: 0.4 mm per step; resolve_distance 1 mm is first exceeded after 3 steps
+  // (1.2 mm), so 30 steps give 10 solves after the one at t = 0 (the last one is the end).
+  EXPECT_EQ(moving.field.resolves, 11);
 }
 
 TEST(Simulation, OscillatorDivergenceFailsTheRunWithExitCodeThree) {

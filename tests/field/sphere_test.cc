@@ -113,6 +113,7 @@ class Spheres : public ::testing::Test {
   static void SetUpTestSuite() {
     FieldSpec spec = testing::TankSpec(kTank, kH, kSigma0);
     if (getenv("STAIR")) spec.raster.method = RasterMethod::kStaircase;
+    if (getenv("SUBS")) spec.raster.subsamples = atoi(getenv("SUBS"));
     solver_ = new FieldSolver(spec);
     solver_->Update({});
     const Grid& g = solver_->model().grid;

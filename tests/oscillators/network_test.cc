@@ -150,19 +150,20 @@ TEST(Network, DelayedFeedbackUsesInitialHistoryThenPastStates) {
 
 TEST(Network, MirrorReturnsDelayedCommonSignalWhileSwitchedOn) {
   // One device, mirror gains {1}, gamma = 1, gain = -1: the paper's "mirror returns -x_{n-1}",
-  // switched on at step 3.
+  // switched on at step 3 and off at step 6.
   NetworkSpec s;
   s.mirror.enabled = true;
   s.mirror.delay = 1;
   s.mirror.gain = -1.0;
   s.mirror.gains = {1.0};
   s.mirror.on_step = 3;
+  s.mirror.off_step = 6;  // and off again at step 6
   const NetworkModel m(s);
   NetworkState st = MakeInitialState(m, 0.1);
   NetworkWorkspace ws(m);
   std::vector<double> xs{0.1};
-  for (int n = 0; n < 8; ++n) {
-    const double term = n >= 3 ? -xs[static_cast<size_t>(n - 1)] : 0.0;
+  for (int n = 0; n < 10; ++n) {
+    const double term = (n >= 3 && n < 6) ? -xs[static_cast<size_t>(n - 1)] : 0.0;
     xs.push_back(F(3.1, xs.back()) + term);
     ASSERT_TRUE(Step(m, st, ws));
     EXPECT_NEAR(st.x[0], xs.back(), kRoundoff) << "step " << n;

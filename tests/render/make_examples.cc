@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
   const Scene3D scene = Setup();
 
   FieldMapOptions o;
-  o.width = 900;
-  o.height = 520;
+  o.width = 740;
+  o.height = 420;
   o.arrows = true;
   o.subtitle = "slice z = 0.150 m, two dipoles (I = 10 mA, σ = 0.05 S/m)";
   const SliceScene slice = MakeSliceScene(scene, SliceAxis::kZ, 0.15, 0.02);
