@@ -7,7 +7,7 @@ function(shoal_add_bench target)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} benchmark::benchmark)
 endfunction()
 
-foreach(name oscillators field engine render)
+foreach(name oscillators field freefem engine render)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake")
     include("${CMAKE_CURRENT_SOURCE_DIR}/${name}.cmake")
   endif()

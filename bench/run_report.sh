@@ -10,9 +10,11 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${1:-build}
 cd "$here"
 export OMP_WAIT_POLICY=PASSIVE
+# Debian's python3 (with python3-numpy) ahead of any pyenv/venv python on PATH.
+export PATH="/usr/bin:$PATH"
 
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSHOAL_BUILD_BENCH=ON >/dev/null
-cmake --build "$build" -j "$(nproc)"
+# Installs the report's extra packages (freefem++, ffmpeg) and builds everything in Release.
+SHOAL_BENCH_DEPS=1 SHOAL_BUILD_DIR="$build" bash tools/setup.sh
 
 out=$(mktemp)
 {
@@ -33,7 +35,7 @@ out=$(mktemp)
   echo "| compiler | $(c++ --version | head -n1) |"
   echo "| BLAS | $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3) |"
   echo
-  for section in field oscillators engine render batch; do
+  for section in field freefem oscillators engine render batch; do
     script="bench/report_${section}.sh"
     if [ -x "$script" ] || [ -f "$script" ]; then
       echo "running $script" >&2

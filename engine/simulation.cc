@@ -138,7 +138,8 @@ struct Simulation::Impl {
   std::vector<EventSpec> body_events;    // body and tank events, time order
   size_t next_body_event = 0;
   std::vector<double> map_times;         // output.field_map times still due
-  double sample_period = kInf, next_sample = kInf;
+  double sample_period = kInf, next_sample = kInf, sample_origin = 0;
+  long sample_count = 0;
   RunObserver* observer = nullptr;
   Eigen::VectorXd v_p, v_c, i_c, u_q;
 
@@ -584,7 +585,10 @@ struct Simulation::Impl {
       d.window_start = t;
       d.sum_v2 = d.sum_i2 = 0;
       d.window_samples = 0;
-      if (next_sample == kInf) next_sample = t;
+      if (next_sample == kInf) {
+        next_sample = sample_origin = t;
+        sample_count = 0;
+      }
       return;
     }
     if (d.k1_auto && !d.mirror && d.p >= 0 && d.q >= 0 &&
@@ -684,8 +688,10 @@ struct Simulation::Impl {
     }
   }
 
+  // One current-mode sample: drives, port currents, and the RMS windows (each window holds
+  // round(rms_window / sample_period) samples, i.e. whole periods when the window allows).
   void Sample(double t) {
-    next_sample = t + sample_period;
+    next_sample = sample_origin + static_cast<double>(++sample_count) * sample_period;
     bool any = false;
     for (int k : c_dev) {
       Dev& d = devs[k];
@@ -696,6 +702,7 @@ struct Simulation::Impl {
     }
     if (!any) {
       next_sample = kInf;
+      sample_count = 0;
       return;
     }
     RefreshInputs(t);
@@ -705,7 +712,9 @@ struct Simulation::Impl {
       d.sum_v2 += d.sample_v * d.sample_v;
       d.sum_i2 += d.current_i * d.current_i;
       ++d.window_samples;
-      if (t - d.window_start >= d.spec.current.rms_window - 0.5 * sample_period) {
+      const long per_window = std::max(1L, std::lround(d.spec.current.rms_window / sample_period));
+      if (d.window_samples >= per_window) {
+        t += sample_period;  // the window ends where the next one starts
         const double v = std::sqrt(d.sum_v2 / d.window_samples);
         const double i = std::sqrt(d.sum_i2 / d.window_samples);
         if (!(i > 0)) {
@@ -718,6 +727,7 @@ struct Simulation::Impl {
         d.window_start = t;
         d.sum_v2 = d.sum_i2 = 0;
         d.window_samples = 0;
+        t -= sample_period;
       }
     }
   }

@@ -1,7 +1,6 @@
 #include "field/conductivity_map.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -139,78 +138,45 @@ class Sampler {
     return f;
   }
 
-  // Conductivity of the dual box of a face normal to `axis` (s^3 samples: s layers along
-  // the axis, s x s columns across it), as the mean of the two Wiener-type bounds:
-  // - columns in parallel, each a series of its samples (resistivities mixed by occupancy):
-  //   an upper bound;
-  // - layers in series, each a parallel of its samples (conductivities mixed by occupancy):
-  //   a lower bound.
-  // Both are exact for interfaces normal or parallel to the axis; for oblique interfaces
-  // their errors have opposite signs and largely cancel in the mean. Insulators count as
-  // water here (the open-area fraction handles them).
-  double DualBoxConductivity(const Eigen::Vector3d& centre,
-                             int axis,
-                             const std::vector<int>& candidates,
-                             double sigma_water,
-                             bool two_d) const {
+  // Conductivity of the dual box of a face normal to `axis` as parallel columns in series:
+  // for every transverse sample column, the series resistance of its s samples along the
+  // axis (resistivities mixed by occupancy, so a column crossing a plane interface has
+  // exactly the resistance of its two parts), then the columns in parallel. Exact for
+  // interfaces normal or parallel to the axis. Insulators count as water here (the
+  // open-area fraction handles them).
+  double ColumnConductivity(const Eigen::Vector3d& centre,
+                            int axis,
+                            const std::vector<int>& candidates,
+                            double sigma_water,
+                            bool two_d) const {
     const int b = (axis + 1) % 3, c = (axis + 2) % 3;
     const int nb = (two_d && b == 2) ? 1 : s_, nc = (two_d && c == 2) ? 1 : s_;
     std::vector<int> conductors;
     for (int m : candidates) {
       if (!materials_[m].insulator) conductors.push_back(m);
     }
-    std::vector<double> column_resistance(static_cast<size_t>(nb) * nc, 0.0);
-    std::vector<double> layer_conductance(s_, 0.0);
-    for (int ia = 0; ia < s_; ++ia) {
-      for (int ic = 0; ic < nc; ++ic) {
-        for (int ib = 0; ib < nb; ++ib) {
+    double sum = 0;
+    for (int ic = 0; ic < nc; ++ic) {
+      for (int ib = 0; ib < nb; ++ib) {
+        double resistance = 0;
+        for (int ia = 0; ia < s_; ++ia) {
           Eigen::Vector3d p = centre;
           p[axis] += ((ia + 0.5) / s_ - 0.5) * h_;
           if (nb > 1) p[b] += ((ib + 0.5) / s_ - 0.5) * h_;
           if (nc > 1) p[c] += ((ic + 0.5) / s_ - 0.5) * h_;
-          double remaining = 1.0, resistivity = 0, conductivity = 0;
+          double remaining = 1.0, resistivity = 0;
           for (int m : conductors) {
             const double take =
                 std::min(remaining, Occupancy(SignedDistance(*materials_[m].shape, p)));
             resistivity += take / materials_[m].sigma;
-            conductivity += take * materials_[m].sigma;
             remaining -= take;
           }
-          resistivity += remaining / sigma_water;
-          conductivity += remaining * sigma_water;
-          column_resistance[ib + nb * ic] += resistivity;
-          layer_conductance[ia] += conductivity;
+          resistance += resistivity + remaining / sigma_water;
         }
+        sum += s_ / resistance;
       }
     }
-    double upper = 0;
-    for (double r : column_resistance) upper += s_ / r;
-    upper /= nb * nc;
-    double layers_resistance = 0;
-    for (double g : layer_conductance) layers_resistance += (nb * nc) / g;
-    const double lower = s_ / layers_resistance;
-    (void)lower;
-    return upper;
-  }
-
-  // Squared axis component of the unit surface normal of `shape` at p (1/3 where the
-  // distance field has no gradient).
-  double NormalComponent2(const Shape& shape, const Eigen::Vector3d& p, int axis,
-                          bool two_d) const {
-    const double eps = 1e-3 * h_;
-    Eigen::Vector3d g;
-    for (int a = 0; a < 3; ++a) {
-      if (two_d && a == 2) {
-        g[a] = 0;
-        continue;
-      }
-      Eigen::Vector3d e = Eigen::Vector3d::Zero();
-      e[a] = eps;
-      g[a] = (SignedDistance(shape, p + e) - SignedDistance(shape, p - e)) / (2 * eps);
-    }
-    const double n2 = g.squaredNorm();
-    if (n2 < 1e-12) return two_d ? 0.5 : 1.0 / 3.0;
-    return g[axis] * g[axis] / n2;
+    return sum / (nb * nc);
   }
 
  private:
@@ -406,16 +372,7 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
         bool any_conductor = false;
         for (int m : list) any_conductor |= !materials[m].insulator;
         if (any_conductor && open > 0) {
-          if (getenv("CELLH")) {
-            int lo[3] = {idx[0], idx[1], idx[2]};
-            lo[a] -= 1;
-            const int c0 = grid.CellIndex(lo[0], lo[1], lo[2]), c1 = grid.CellIndex(idx[0], idx[1], idx[2]);
-            const double s0 = map.cell_sigma[c0] / std::max(1e-12, 1.0 - map.insulator_fraction[c0]);
-            const double s1 = map.cell_sigma[c1] / std::max(1e-12, 1.0 - map.insulator_fraction[c1]);
-            sigma_eff = 2 * s0 * s1 / (s0 + s1);
-          } else {
-          sigma_eff = sampler.DualBoxConductivity(p, a, list, sigma_water, two_d);
-          }
+          sigma_eff = sampler.ColumnConductivity(p, a, list, sigma_water, two_d);
         }
         conductance = sigma_eff * open * thickness;
       }

@@ -13,10 +13,10 @@
 ///   all closed drop out (active = 0, cell_state = kInsulator).
 /// - Conductors (conductivity > 0): the dual box of each face (h^3 centred on the face,
 ///   spanning the two half cells) is cut into s x s columns along the face normal; each
-///   column's conductivity is the harmonic mean of its s sample conductivities (series), the
-///   face's is the arithmetic mean over the columns (parallel). This is exact for interfaces
-///   normal or parallel to the face and, unlike the diagonal of an anisotropic average,
-///   stays accurate at high contrast (measured: 1% for a 100x sphere at radius/h = 6).
+///   column is the series resistance of its s samples (resistivities mixed by occupancy),
+///   the columns are in parallel. Exact for interfaces normal or parallel to the face
+///   (tests/field/bar_resistor_test.cc). Measured at radius/h = 6 for a 100x conducting
+///   sphere: 2-5% error in the perturbation (insulators: < 0.6%), see sphere_test.cc.
 /// - Contrast cap: conductor conductivities above max_contrast * sigma_water are used as
 ///   max_contrast * sigma_water (default 1e4). This keeps the matrix well conditioned; the
 ///   cost is a relative error of about 3/max_contrast in the polarisation of a perfectly

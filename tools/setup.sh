@@ -4,6 +4,7 @@
 #
 #   bash tools/setup.sh            # install + configure + build
 #   SHOAL_SKIP_BUILD=1 bash tools/setup.sh   # install only
+#   SHOAL_BENCH_DEPS=1 bash tools/setup.sh   # also freefem++ and ffmpeg (benchmark report)
 #   SHOAL_BUILD_DIR=build-asan SHOAL_CMAKE_ARGS="-DSHOAL_SANITIZE=address,undefined" bash tools/setup.sh
 set -euo pipefail
 
@@ -27,6 +28,11 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy
 )
+
+# Only for the benchmark report (bench/run_report.sh): the FreeFEM baseline and MP4 encoding.
+if [ "${SHOAL_BENCH_DEPS:-0}" = "1" ]; then
+  packages+=(freefem++ ffmpeg)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
