@@ -11,7 +11,7 @@
 
 namespace {
 
-std::string TriangleScene(int dimension, double cell, double duration) {
+std::string TriangleScene(int dimension, double cell, double duration, double resolve) {
   return R"(
 [simulation]
 duration = )" + std::to_string(duration) + R"(
@@ -25,7 +25,7 @@ water_conductivity = 0.05
 [field]
 dimension = )" + std::to_string(dimension) + R"(
 cell_size = )" + std::to_string(cell) + R"(
-resolve_distance = 0.002
+resolve_distance = )" + std::to_string(resolve) + R"(
 
 [[auv]]
 name = "A3"
@@ -58,10 +58,10 @@ clock = { start_phase = 0.6, frequency_offset = -0.2 }
 )";
 }
 
-void RunTriangle(benchmark::State& state, int dimension, double cell) {
+void RunTriangle(benchmark::State& state, int dimension, double cell, double resolve) {
   const double duration = 10.0;
   const shoal::engine::SceneSpec scene =
-      shoal::engine::ParseScene(TriangleScene(dimension, cell, duration), "bench-triangle.toml");
+      shoal::engine::ParseScene(TriangleScene(dimension, cell, duration, resolve), "bench-triangle.toml");
   shoal::engine::RunResult r;
   for (auto _ : state) {
     shoal::engine::Simulation sim(scene, {});
@@ -86,10 +86,14 @@ void RunTriangle(benchmark::State& state, int dimension, double cell) {
   state.SetLabel(r.field.solver + ": " + r.field.solver_reason);
 }
 
-void BM_Triangle2D_5mm(benchmark::State& s) { RunTriangle(s, 2, 0.005); }
-void BM_Triangle3D_1cm(benchmark::State& s) { RunTriangle(s, 3, 0.01); }
-BENCHMARK(BM_Triangle2D_5mm)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK(BM_Triangle3D_1cm)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+// Re-solve tolerance 2 mm everywhere, and one cell (1 cm) for the 3D grid: with G interpolated
+// linearly between solves the coupling error is second order in the motion between solves.
+void BM_Triangle2D_5mm_resolve2mm(benchmark::State& s) { RunTriangle(s, 2, 0.005, 0.002); }
+void BM_Triangle3D_1cm_resolve2mm(benchmark::State& s) { RunTriangle(s, 3, 0.01, 0.002); }
+void BM_Triangle3D_1cm_resolve1cm(benchmark::State& s) { RunTriangle(s, 3, 0.01, 0.01); }
+BENCHMARK(BM_Triangle2D_5mm_resolve2mm)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_Triangle3D_1cm_resolve2mm)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_Triangle3D_1cm_resolve1cm)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 

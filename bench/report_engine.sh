@@ -14,11 +14,13 @@ data = json.load(open(sys.argv[1]))
 print("## Engine: coupled loop, paper Part 3 triangle, one device moving, 10 s simulated\n")
 print(f"Machine: {data['context'].get('num_cpus', '?')} CPUs, "
       f"{data['context'].get('mhz_per_cpu', '?')} MHz. Devices step every 2 ms "
-      "(3 x 5000 ticks); physics dt = 20 ms; re-solve when a body moved > 2 mm.\n")
+      "(3 x 5000 ticks); physics dt = 20 ms; D3's AUV circles (r = 3 cm, 20 s per turn, facing along the path). 'resolve' "
+      "is field.resolve_distance: the motion (translation + rotation x bounding radius) that triggers "
+      "a re-solve.\n")
 print("| case | cells | speed (sim s / wall s) | goal | wall [s] | physics | raster | solve | oscillators | io | re-solves | solver |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|")
 for b in data["benchmarks"]:
-    name = b["name"].replace("BM_", "")
+    name = b["name"].replace("BM_", "").split("/")[0]
     goal = 10 if "2D" in name else 1
     ok = "met" if b.get("speed", 0) >= goal else "missed"
     solver = b.get("label", "").split(":")[0]

@@ -714,7 +714,7 @@ struct Simulation::Impl {
       ++d.window_samples;
       const long per_window = std::max(1L, std::lround(d.spec.current.rms_window / sample_period));
       if (d.window_samples >= per_window) {
-        t += sample_period;  // the window ends where the next one starts
+        const double end = t + sample_period;  // the window ends where the next one starts
         const double v = std::sqrt(d.sum_v2 / d.window_samples);
         const double i = std::sqrt(d.sum_i2 / d.window_samples);
         if (!(i > 0)) {
@@ -722,12 +722,11 @@ struct Simulation::Impl {
                                std::to_string(t) + " s; check its electrodes");
         }
         result.devices[k].impedance.push_back(v / i);
-        result.devices[k].tick_time.push_back(t);
-        result.traces.push_back({t, k, 0.0, v, i, v / i, true});
-        d.window_start = t;
+        result.devices[k].tick_time.push_back(end);
+        result.traces.push_back({end, k, 0.0, v, i, v / i, true});
+        d.window_start = end;
         d.sum_v2 = d.sum_i2 = 0;
         d.window_samples = 0;
-        t -= sample_period;
       }
     }
   }
@@ -1050,7 +1049,7 @@ void Simulation::Run(RunObserver* observer) {
       rec.k1_positive = k1.Evaluate(1e-3);
       rec.k1_negative = k1.Evaluate(-1e-3);
     }
-    if (d.mirror || d.current) rec.k1_source = "none";
+    if (d.mirror || d.current || (d.k1_auto && d.calibrations == 0)) rec.k1_source = "none";
   }
 }
 

@@ -42,7 +42,6 @@ Canvas::Canvas(Renderer& renderer, int width, int height, Color bg)
   glDisable(GL_STENCIL_TEST);
   glDisable(GL_CULL_FACE);
   glEnable(GL_MULTISAMPLE);
-  glEnable(GL_PROGRAM_POINT_SIZE);
   glEnable(GL_BLEND);
   glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glClearColor(bg.r, bg.g, bg.b, 1.0f);
@@ -90,14 +89,12 @@ void Canvas::Flush() {
   glUseProgram(prog);
   glUniform2f(glGetUniformLocation(prog, "u_size"), static_cast<float>(width_),
               static_cast<float>(height_));
-  glUniform1f(glGetUniformLocation(prog, "u_point_size"), static_cast<float>(point_size_));
   if (batch_ == Batch::kText) glUniform1i(glGetUniformLocation(prog, "u_atlas"), 0);
   glBindVertexArray(gpu.vao);
   glBindBuffer(GL_ARRAY_BUFFER, gpu.vbo);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices_.size() * sizeof(float)),
                vertices_.data(), GL_STREAM_DRAW);
-  glDrawArrays(batch_ == Batch::kPoints ? GL_POINTS : GL_TRIANGLES, 0,
-               static_cast<GLsizei>(vertices_.size() / 8));
+  glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices_.size() / 8));
   vertices_.clear();
   batch_ = Batch::kNone;
 }
@@ -305,17 +302,6 @@ void Canvas::Arrow(Vec2 tail, Vec2 tip, double w, double head, Color c) {
   Line(tail, {base.x + d.x * 0.5, base.y + d.y * 0.5}, w, c);
   const Vec2 n{-d.y * head * 0.45, d.x * head * 0.45};
   FillTriangles({tip, {base.x + n.x, base.y + n.y}, {base.x - n.x, base.y - n.y}}, c);
-}
-
-void Canvas::Points(const std::vector<float>& xy, double size, Color c) {
-  if (point_size_ != size) Flush();
-  Begin(Batch::kPoints);
-  point_size_ = size;
-  vertices_.reserve(vertices_.size() + xy.size() * 4);
-  for (size_t i = 0; i + 1 < xy.size(); i += 2) {
-    vertices_.insert(vertices_.end(), {xy[i], xy[i + 1], 0.f, 0.f, c.r, c.g, c.b, c.a});
-  }
-  if (vertices_.size() > (size_t{1} << 22)) Flush();  // keep the vertex buffer below 16 MB
 }
 
 TextExtent Canvas::MeasureText(std::string_view utf8, int px) {

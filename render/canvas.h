@@ -85,9 +85,6 @@ class Canvas {
   void StrokeCircle(Vec2 centre, double radius, double w, Color c);
   /// An arrow from `tail` to `tip` with a triangular head of length `head` [px].
   void Arrow(Vec2 tail, Vec2 tip, double w, double head, Color c);
-  /// Many square points of side `size` [px]; `xy` holds x0, y0, x1, y1, ... With a low alpha,
-  /// overlapping points blend so that density shows.
-  void Points(const std::vector<float>& xy, double size, Color c);
 
   // ---- Text ----
   /// Draws UTF-8 text with its anchor at (x, y); `rotate90` turns it counter-clockwise (for
@@ -125,7 +122,7 @@ class Canvas {
   Image Finish();
 
  private:
-  enum class Batch { kNone, kSolid, kText, kPoints };
+  enum class Batch { kNone, kSolid, kText };
   void Flush();
   void Begin(Batch kind);
   void PushSolid(double x, double y, Color c);
@@ -136,7 +133,6 @@ class Canvas {
   Batch batch_ = Batch::kNone;
   std::vector<float> vertices_;  // x, y, u, v, r, g, b, a
   std::vector<uint8_t> raw_;     // read-back buffer (bottom row first)
-  double point_size_ = 1;
   bool finished_ = false;
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "common/error.h"
 #include "render/internal/axes.h"
@@ -121,6 +122,66 @@ void DrawArrows(Canvas& c, const FieldMapLayout& L, const VectorField2D& e, int 
   }
 }
 
+// E at world point (u, v) by bilinear interpolation between cell centres; false outside the
+// grid or next to a cell without data.
+bool SampleE(const VectorField2D& e, double u, double v, double* eu, double* ev) {
+  const double s = (u - e.x0) / e.dx - 0.5, t = (v - e.y0) / e.dy - 0.5;
+  if (!(s >= -0.5 && t >= -0.5 && s <= e.nx - 0.5 && t <= e.ny - 0.5)) return false;
+  const int i0 = std::clamp(static_cast<int>(std::floor(s)), 0, e.nx - 2);
+  const int j0 = std::clamp(static_cast<int>(std::floor(t)), 0, e.ny - 2);
+  const double fs = std::clamp(s - i0, 0.0, 1.0), ft = std::clamp(t - j0, 0.0, 1.0);
+  double su = 0, sv = 0;
+  for (int dj = 0; dj < 2; ++dj) {
+    for (int di = 0; di < 2; ++di) {
+      const size_t k = static_cast<size_t>(i0 + di) + static_cast<size_t>(e.nx) * static_cast<size_t>(j0 + dj);
+      const double w = (di ? fs : 1 - fs) * (dj ? ft : 1 - ft);
+      if (!std::isfinite(e.u[k]) || !std::isfinite(e.v[k])) return false;
+      su += w * e.u[k];
+      sv += w * e.v[k];
+    }
+  }
+  *eu = su;
+  *ev = sv;
+  return true;
+}
+
+// Field lines: from seeds on a small circle around each "+" electrode, integrate the unit
+// direction of E with the midpoint rule (step half a cell) until the line leaves the grid,
+// meets a cell without data, reaches a "−" electrode or stalls.
+void DrawFieldLines(Canvas& c, const FieldMapLayout& L, const VectorField2D& e,
+                    const SliceScene& scene, int per_electrode) {
+  const double h = 0.5 * std::min(e.dx, e.dy);
+  const double r0 = 1.5 * std::max(e.dx, e.dy);
+  const int max_steps = static_cast<int>(4 * (e.nx * e.dx + e.ny * e.dy) / h);
+  const Color ink = Color::Hex(0xffffff, 0.85f);
+  for (const ElectrodeMark& src : scene.electrodes) {
+    if (src.sign <= 0) continue;
+    for (int k = 0; k < per_electrode; ++k) {
+      const double th = 2 * std::numbers::pi * (k + 0.5) / per_electrode;
+      double u = src.position[0] + r0 * std::cos(th), v = src.position[1] + r0 * std::sin(th);
+      std::vector<Vec2> line{L.ToPixel(u, v)};
+      for (int step = 0; step < max_steps; ++step) {
+        double eu, ev, mu, mv;
+        if (!SampleE(e, u, v, &eu, &ev)) break;
+        double n = std::hypot(eu, ev);
+        if (!(n > 0)) break;
+        if (!SampleE(e, u + 0.5 * h * eu / n, v + 0.5 * h * ev / n, &mu, &mv)) break;
+        n = std::hypot(mu, mv);
+        if (!(n > 0)) break;
+        u += h * mu / n;
+        v += h * mv / n;
+        line.push_back(L.ToPixel(u, v));
+        bool sink = false;
+        for (const ElectrodeMark& d : scene.electrodes) {
+          sink = sink || (d.sign < 0 && std::hypot(d.position[0] - u, d.position[1] - v) < r0);
+        }
+        if (sink) break;
+      }
+      if (line.size() > 1) c.Polyline(line, 1.1, ink);
+    }
+  }
+}
+
 }  // namespace
 
 Vec2 FieldMapLayout::ToPixel(double u, double v) const {
@@ -217,20 +278,30 @@ Image RenderFieldMap(Renderer& renderer, const ScalarField2D& f, const SliceScen
     }
   }
 
-  // Arrows.
-  if (o.arrows) {
+  // Arrows and field lines of E (given, or -grad phi of a potential map).
+  if (o.arrows || o.field_lines) {
+    VectorField2D derived;
+    const VectorField2D* e = arrow_field;
     if (arrow_field != nullptr) {
       if (arrow_field->nx != f.nx || arrow_field->ny != f.ny ||
           arrow_field->u.size() != f.values.size() || arrow_field->v.size() != f.values.size()) {
         throw InputError("field map arrows: vector field grid differs from the scalar field's");
       }
-      DrawArrows(c, L, *arrow_field, o.arrow_spacing);
     } else if (o.quantity == Quantity::kPotential) {
-      DrawArrows(c, L, NegativeGradient(f), o.arrow_spacing);
+      derived = NegativeGradient(f);
+      e = &derived;
     } else {
-      throw InputError("field map arrows: quantity '" + q.name +
+      throw InputError("field map arrows / field lines: quantity '" + q.name +
                        "' needs an explicit vector field (only 'phi' derives E itself)");
     }
+    if (o.field_lines) {
+      if (o.lines_per_electrode < 1 || o.lines_per_electrode > 360) {
+        throw InputError("lines_per_electrode = " + std::to_string(o.lines_per_electrode) +
+                         "; must be in [1, 360]");
+      }
+      DrawFieldLines(c, L, *e, scene, o.lines_per_electrode);
+    }
+    if (o.arrows) DrawArrows(c, L, *e, o.arrow_spacing);
   }
 
   DrawBodies(c, L, scene, s);

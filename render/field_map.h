@@ -32,6 +32,8 @@ struct FieldMapOptions {
   int isoline_target = 10;    ///< about this many isolines for a linear scale
   bool arrows = false;        ///< E direction arrows (needs `arrow_field` or a potential map)
   int arrow_spacing = 40;     ///< arrow lattice spacing [px]
+  bool field_lines = false;   ///< E field lines from each "+" electrode (same E source as arrows)
+  int lines_per_electrode = 16;  ///< field lines started around each "+" electrode
   bool axes = true;           ///< tick marks and labels in metres
   bool scale_bar = true;      ///< a scale bar in cm
   std::string title;          ///< default: "<scene> — <symbol> <title>, t = <time> s"
@@ -58,8 +60,8 @@ FieldMapLayout ComputeFieldMapLayout(const ScalarField2D& field, const FieldMapO
 /// Throws InputError for an invalid explicit range.
 ColorScale FieldMapScale(const ScalarField2D& field, const FieldMapOptions& options);
 
-/// Renders the map. `arrow_field` (same grid as `field`) gives the arrows; when null and
-/// options.arrows is set, a potential map draws -grad(phi). Throws InputError for a malformed
+/// Renders the map. `arrow_field` (same grid as `field`) gives the arrows and field lines;
+/// when null, a potential map uses -grad(phi). Throws InputError for a malformed
 /// field, an invalid range, or arrows requested on a non-potential map without a field.
 Image RenderFieldMap(Renderer& renderer, const ScalarField2D& field, const SliceScene& scene,
                      const FieldMapOptions& options, const VectorField2D* arrow_field = nullptr);

@@ -21,9 +21,9 @@ PngMetadata MakePngMetadata(std::string_view scene, double time, std::string_vie
 /// Options of the PNG encoder.
 struct PngEncodeOptions {
   /// zlib level 0..9, always with the "up" row filter (smooth maps compress well with it).
-  /// Level 3 is ~2x faster than zlib's default 6 and ~15% larger; use 9 for files that go
-  /// into a repository.
-  int compression_level = 3;
+  /// Level 1 (default) encodes a 1024x768 map in ~12 ms, 4x faster than zlib's default 6, for
+  /// ~25 % larger files; use 9 for files that go into a repository.
+  int compression_level = 1;
 };
 
 /// Encodes `image` (RGB if fully opaque, else RGBA) with the given tEXt chunks into PNG bytes.

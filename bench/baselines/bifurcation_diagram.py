@@ -37,7 +37,7 @@ def main():
     x = rng.uniform(a.x0_lo, a.x0_hi, a.values)
     kept = np.empty((a.keep, a.values))
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     with np.errstate(over="ignore", invalid="ignore"):
         for _ in range(a.transient):
             x = x * (2.0 - alpha * x - alpha)
@@ -45,6 +45,7 @@ def main():
             x = x * (2.0 - alpha * x - alpha)
             kept[n] = x
     seconds = time.perf_counter() - t0
+    cpu_seconds = time.process_time() - c0
 
     finite = np.all(np.isfinite(kept) & (np.abs(kept) < 1e3), axis=0)
     per_bin = a.values // a.bins
@@ -53,7 +54,7 @@ def main():
         sl = slice(b * per_bin, (b + 1) * per_bin)
         sel = kept[:, sl][:, finite[sl]]
         means[b] = float(sel.mean()) if sel.size else None
-    print(json.dumps({"seconds": seconds, "values": a.values, "steps": a.transient + a.keep,
+    print(json.dumps({"seconds": seconds, "cpu_seconds": cpu_seconds, "values": a.values, "steps": a.transient + a.keep,
                       "mean_x": means, "diverged": int(np.sum(~finite))}))
 
 

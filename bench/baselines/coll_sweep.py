@@ -5,7 +5,8 @@ For every m in [m_from, m_to] and every attempt a: g^j = e - U[0, spread) (j = 1
 x_0^i ~ U[x0_lo, x0_hi), then `steps` synchronous steps of
     x^i_{n+1} = x^i_n (2 - alpha x^i_n - alpha) + sum_j g^j x^j_n      (sum includes j = i)
 and the period-2 ratio R = high/low of device 0 from its last two states (the definition of
-oscillators/ratio.h: x_{n-1}/x_n at the step where x_n is the low value).
+oscillators/ratio.h: x_{n-1}/x_n at the step where x_n is the low value), for attempts whose
+last 4 states are period 2 (same test and tolerance as the shoal benchmark).
 
 Vectorised over ALL (m, attempt) items at once: one (items, m_to) array, devices beyond an
 item's m get gain 0 (they never influence the others) and are ignored.
@@ -45,21 +46,28 @@ def main():
     x = np.where(active, rng.uniform(a.x0_lo, a.x0_hi, active.shape), 0.0)
     alpha = a.alpha
 
-    t0 = time.perf_counter()
-    prev = x
+    t0, c0 = time.perf_counter(), time.process_time()
+    last = []  # device 0 over the last 4 steps
     with np.errstate(over="ignore", invalid="ignore"):
-        for _ in range(a.steps):
+        for n in range(a.steps):
             s = np.einsum("ij,ij->i", g, x)[:, None]
-            prev = x
             x = x * (2.0 - alpha * x - alpha) + s
+            if n >= a.steps - 4:
+                last.append(x[:, 0].copy())
     seconds = time.perf_counter() - t0
+    cpu_seconds = time.process_time() - c0
 
-    x1, x0 = prev[:, 0], x[:, 0]
-    finite = np.isfinite(x1) & np.isfinite(x0) & (np.abs(x0) < 1e3) & (np.abs(x1) < 1e3)
-    hi, lo = np.maximum(x1, x0), np.minimum(x1, x0)
+    w = np.array(last)  # (4, items)
+    finite = np.all(np.isfinite(w) & (np.abs(w) < 1e3), axis=0)
+    # Period 2 as in oscillators/period.h: not period 1, and |x_{n+2} - x_n| <= 1e-6 + 1e-9 max|x|.
+    tol = 1e-6 + 1e-9 * np.max(np.abs(w), axis=0)
+    with np.errstate(invalid="ignore"):
+        p1 = np.max(np.abs(w[1:] - w[:-1]), axis=0) <= tol
+        p2 = np.max(np.abs(w[2:] - w[:-2]), axis=0) <= tol
+    hi, lo = np.maximum(w[3], w[2]), np.minimum(w[3], w[2])
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.where(finite & (lo != 0), hi / lo, np.nan)
-    out = {"seconds": seconds, "items": int(len(m_of_item)), "steps": a.steps,
+        ratio = np.where(finite & p2 & ~p1 & (lo != 0), hi / lo, np.nan)
+    out = {"seconds": seconds, "cpu_seconds": cpu_seconds, "items": int(len(m_of_item)), "steps": a.steps,
            "mean_ratio": {}, "diverged": {}}
     for m in ms:
         sel = m_of_item == m

@@ -25,7 +25,18 @@ void DrawColorBar(Canvas& c, double x0, double y0, double x1, double y1, const C
   const int target = std::max(3, static_cast<int>((y1 - y0) / (s.tick_px * 2.2)));
   double max_w = 0;
   const double step = scale.TickStep(target);
-  for (double v : scale.Ticks(target)) {
+  // Keep labels at least 1.3 line heights apart: 0 first, then the largest magnitudes.
+  std::vector<double> ticks = scale.Ticks(target);
+  std::stable_sort(ticks.begin(), ticks.end(), [](double a, double b) {
+    return (a == 0) != (b == 0) ? a == 0 : std::fabs(a) > std::fabs(b);
+  });
+  std::vector<double> kept;
+  for (double v : ticks) {
+    bool clear = true;
+    for (double k : kept) clear = clear && std::fabs(ybar(v) - ybar(k)) >= 1.3 * s.tick_px;
+    if (clear) kept.push_back(v);
+  }
+  for (double v : kept) {
     const double y = ybar(v);
     c.Line({x1, y}, {x1 + tick_len, y}, s.frame_w, ink);
     const std::string label = FormatTick(v, step);

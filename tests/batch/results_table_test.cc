@@ -68,15 +68,17 @@ TEST(ResultsTable, RowsFollowTheManifestAndMetricsUnionInIndexOrder) {
     r.error = i == 1 ? "bad thing\nmore" : "";
     m.runs.push_back(r);
   }
-  WriteText(tmp.path() / "runs/r0/summary.json", R"({"status":"complete","devices":{"D1":{"period":2}}})");
+  WriteText(tmp.path() / "runs/r0/summary.json",
+            R"({"status":"complete","seed":100,"devices":{"D1":{"period":2}}})");
   WriteText(tmp.path() / "runs/r2/summary.json",
-            R"({"status":"complete","devices":{"D1":{"period":4,"ratio":0.5}}})");
+            R"({"status":"complete","seed":102,"devices":{"D1":{"period":4,"ratio":0.5}}})");
   const ResultsTable t = BuildResultsTable(m, tmp.path());
   EXPECT_EQ(t.ToCsv(),
-            "index,tank.water_conductivity,replicate,seed,status,exit_code,D1.period,D1.ratio,error\n"
-            "0,0,0,100,complete,0,2,,\n"
-            "1,1,0,101,failed,3,,,bad thing\n"
-            "2,2,0,102,complete,0,4,0.5,\n");
+            "index,tank.water_conductivity,replicate,seed,status,exit_code,summary.seed,D1.period,"
+            "D1.ratio,error\n"
+            "0,0,0,100,complete,0,100,2,,\n"
+            "1,1,0,101,failed,3,,,,bad thing\n"
+            "2,2,0,102,complete,0,102,4,0.5,\n");
 }
 
 TEST(Manifest, TextRoundTripSortsRunsByIndex) {

@@ -12,6 +12,8 @@
 #include "engine/run_output.h"
 #include "engine/run_summary.h"
 #include "engine/scene_loader.h"
+#include "field/field_solver.h"
+#include "field/grid.h"
 
 namespace shoal::engine {
 namespace {
@@ -235,6 +237,89 @@ TEST(Simulation, IdealMatrixCouplingMatchesTheSmallSignalGainOfTheChain) {
   }
   EXPECT_LT(worst, 1e-9 * scale);
   EXPECT_GT(scale, 0.0);
+}
+
+TEST(Simulation, RemovingABodySwitchesOffTheDevicesItCarries) {
+  std::string text = TwoDeviceScene(R"(
+[[auv]]
+name = "carrier"
+shape = { kind = "sphere", radius = 0.005 }
+position = [-0.06, 0.0, 0.0]
+
+[[event]]
+time = 0.1
+action = "remove_body"
+target = "carrier"
+)");
+  text.replace(text.find("position = [-0.06, 0.0, 0.0]\nemitter"), 28, "body = \"carrier\"");
+  const RunResult r = RunText(text);
+  ASSERT_EQ(r.status, RunStatus::kComplete) << r.message;
+  const DeviceRecord& d1 = r.devices[0];
+  ASSERT_FALSE(d1.tick_time.empty());
+  EXPECT_LT(d1.tick_time.back(), 0.1);          // nothing after the removal
+  EXPECT_GE(d1.tick_time.back(), 0.1 - 0.002);  // ticking until then (2 ms clock)
+  EXPECT_GT(r.devices[1].tick_time.back(), 0.29);  // D2 carries on
+}
+
+TEST(Simulation, CurrentModeImpedanceFollowsTheMultiPortResistances) {
+  const std::string text = R"(
+[simulation]
+duration = 0.1
+dt = 0.01
+
+[tank]
+size = [0.4, 0.2, 0.1]
+
+[field]
+dimension = 2
+cell_size = 0.01
+
+[[device]]
+name = "C1"
+mode = "current"
+emitter = { plus = [-0.08, 0.0, 0.0], minus = [-0.02, 0.0, 0.0] }
+current = { frequency = 100.0, amplitude = 1.0, rms_window = 0.05, sample_rate = 20000.0 }
+
+[[device]]
+name = "C2"
+mode = "current"
+emitter = { plus = [0.03, 0.02, 0.0], minus = [0.09, 0.02, 0.0] }
+current = { frequency = 140.0, amplitude = 0.5, rms_window = 0.05, sample_rate = 20000.0 }
+)";
+  const RunResult r = RunText(text);
+  ASSERT_EQ(r.status, RunStatus::kComplete) << r.message;
+  // Independent solve of the two ports: R with the self-resistances (contact included) on the
+  // diagonal; I = R^-1 V. Over whole periods of both drives (5 and 7 periods in 50 ms, 1000
+  // samples) the discrete RMS of I1 = Y11 V1 + Y12 V2 is sqrt((Y11 A1)^2 + (Y12 A2)^2) / sqrt 2.
+  field::FieldSpec spec;
+  spec.grid = field::MakeTankGrid(Eigen::Vector3d(-0.2, -0.1, -0.05), Eigen::Vector3d(0.4, 0.2, 0.1),
+                                  0.01, true);
+  spec.water_conductivity = 0.05;
+  field::FieldSolver solver(spec);
+  solver.Update({});
+  auto pair = [](Eigen::Vector3d a, Eigen::Vector3d b) {
+    field::ElectrodePair p;
+    p.plus.p_W = a;
+    p.minus.p_W = b;
+    p.plus.radius = p.minus.radius = 0.002;                          // scene default
+    p.plus.contact_resistance = p.minus.contact_resistance = 100.0;  // scene default
+    return p;
+  };
+  const auto c1 = pair({-0.08, 0, 0}, {-0.02, 0, 0}), c2 = pair({0.03, 0.02, 0}, {0.09, 0.02, 0});
+  const field::TransferResult t = solver.SolveTransfer({c1, c2}, {c1, c2});
+  Eigen::Matrix2d rm = t.R;
+  rm(0, 0) = t.self_R[0];
+  rm(1, 1) = t.self_R[1];
+  rm = 0.5 * (rm + rm.transpose()).eval();
+  const Eigen::Matrix2d y = rm.inverse();
+  const double z1 = 1.0 / std::hypot(y(0, 0) * 1.0, y(0, 1) * 0.5);
+  const double z2 = 0.5 / std::hypot(y(1, 0) * 1.0, y(1, 1) * 0.5);
+  ASSERT_EQ(r.devices[0].impedance.size(), 2u);
+  constexpr double kTol = 1e-9;  // discrete sums of whole periods are exact up to round-off
+  for (double z : r.devices[0].impedance) EXPECT_NEAR(z, z1, kTol * z1);
+  for (double z : r.devices[1].impedance) EXPECT_NEAR(z, z2, kTol * z2);
+  // The neighbour matters: without it C1 would show its bare self-resistance.
+  EXPECT_GT(std::abs(z1 - t.self_R[0]), 1e-6 * z1);
 }
 
 }  // namespace

@@ -52,6 +52,25 @@ double Cancellation(const ElectrodePair& e, const ElectrodePair& r) {
                                                    r.plus.p_W, r.minus.p_W));
 }
 
+// An emitter whose electrodes sit at cell centres at h = 1 cm (single-cell sources there).
+ElectrodePair CentredEmitter() { return Pair("C", {0.105, 0.045, 0.045}, {0.205, 0.115, 0.075}, 5e-4); }
+
+// Exact self-resistance of a pair of small spheres of radius a in the box: per electrode
+// 1/(4 pi sigma a) plus the regular part of G at the electrode, minus twice the coupling.
+// The regular part is G(e + d, e) - 1/(4 pi sigma d) at d = 2 mm (it varies by
+// O(d^2 / L^3), < 1e-4 of the total).
+double ExactSelf(const ElectrodePair& p) {
+  const double d = 2e-3;
+  double r = 0;
+  for (const Electrode* e : {&p.plus, &p.minus}) {
+    const Eigen::Vector3d off = e->p_W + Eigen::Vector3d(d, 0, 0);
+    r += 1 / (4 * 3.141592653589793 * kSigma * e->radius) +
+         testing::NeumannBoxGreen(kTank, kSigma, off, e->p_W) -
+         1 / (4 * 3.141592653589793 * kSigma * d);
+  }
+  return r - 2 * testing::NeumannBoxGreen(kTank, kSigma, p.plus.p_W, p.minus.p_W);
+}
+
 double Exact(const ElectrodePair& e, const ElectrodePair& r) {
   return testing::NeumannBoxTransfer(kTank, kSigma, e.plus.p_W, e.minus.p_W, r.plus.p_W,
                                      r.minus.p_W);
@@ -63,8 +82,11 @@ std::vector<double> Numerical(double h) {
   solver.Update({});
   std::vector<ElectrodePair> rx;
   for (const Case& c : Receivers()) rx.push_back(c.receiver);
-  const TransferResult t = solver.SolveTransfer({Emitter()}, rx);
-  return std::vector<double>(t.R.data(), t.R.data() + t.R.size());
+  const TransferResult t = solver.SolveTransfer({Emitter(), CentredEmitter()}, rx);
+  std::vector<double> out(t.R.data(), t.R.data() + rx.size());  // column of Emitter()
+  out.push_back(t.self_R[0]);
+  out.push_back(t.self_R[1]);
+  return out;
 }
 
 class TankExact : public ::testing::Test {
@@ -94,6 +116,26 @@ double TankExactNumerical(int level, size_t r) { return TankExact::numerical_[le
 double Error(int level, size_t r) {
   const auto cases = Receivers();
   return TankExactNumerical(level, r) / Exact(Emitter(), cases[r].receiver) - 1;
+}
+
+TEST_F(TankExact, SelfResistanceWithTheSubgridCorrectionMatchesSmallSpheres) {
+  // The corrected grid value against two spheres of radius a (1 mm at cell corners, 0.5 mm
+  // at cell centres). The correction removes the 1/a singularity exactly; what is left is
+  // the grid's error in the pair's mutual and wall terms (second order in h), small
+  // against the self terms: measured <= 4e-4; 2e-3 allows for the regular-part estimate.
+  constexpr double kSelfTol = 2e-3;
+  const size_t n = Receivers().size();
+  for (int level : {1, 2}) {
+    EXPECT_NEAR(TankExactNumerical(level, n) / ExactSelf(Emitter()), 1.0, kSelfTol) << level;
+    EXPECT_NEAR(TankExactNumerical(level, n + 1) / ExactSelf(CentredEmitter()), 1.0, kSelfTol)
+        << level;
+  }
+  std::printf("self-resistance: corner pair exact %.6g, error %.2e (1 cm) %.2e (5 mm);"
+              " centred pair exact %.6g, error %.2e (1 cm) %.2e (5 mm)\n",
+              ExactSelf(Emitter()), TankExactNumerical(1, n) / ExactSelf(Emitter()) - 1,
+              TankExactNumerical(2, n) / ExactSelf(Emitter()) - 1, ExactSelf(CentredEmitter()),
+              TankExactNumerical(1, n + 1) / ExactSelf(CentredEmitter()) - 1,
+              TankExactNumerical(2, n + 1) / ExactSelf(CentredEmitter()) - 1);
 }
 
 TEST_F(TankExact, ConvergesAtSecondOrder) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 
 #include "common/error.h"
 #include "render/png_io.h"
@@ -166,6 +167,63 @@ TEST(FieldMap, IsolinesPassWhereTheAnalyticFieldCrossesTheirLevel) {
     }
   }
   EXPECT_GE(checked, 10);
+}
+
+TEST(FieldMap, DifferenceMapCentresDivergingColoursAtZero) {
+  // With obstacle minus without: left half -0.1 V, right half +0.4 V. The fitted scale is
+  // symmetric, so the -0.1 side is light blue, +0.4 dark red, and a zero band is RdBu's white.
+  const ScalarField2D with = Field(60, 30, [](double u, double) { return u < 0.4 ? -0.1 : u < 0.6 ? 0.0 : 0.4; });
+  const ScalarField2D without = Field(60, 30, [](double, double) { return 0.0; });
+  FieldMapOptions o = Plain();
+  o.quantity = Quantity::kPotentialDiff;
+  const Image img = RenderFieldMap(SharedRenderer(), Difference(with, without), Tank(), o);
+  const FieldMapLayout L = ComputeFieldMapLayout(with, o);
+  const int y = static_cast<int>(0.5 * (L.plot_y0 + L.plot_y1));
+  auto at = [&](double u) { return img.At(static_cast<int>(L.ToPixel(u, 0.25).x), y); };
+  EXPECT_LE(ChannelDiff(at(0.5), Rgba8{0xf7, 0xf7, 0xf7, 255}), kColorTol);
+  const Rgba8 neg = at(0.2), pos = at(0.8);
+  EXPECT_GT(neg.b, neg.r);
+  EXPECT_GT(pos.r, pos.b);
+  // Equal magnitudes would be equally far from white: |+0.4| > |-0.1| gives the darker colour.
+  EXPECT_LT(pos.g, neg.g);
+}
+
+TEST(FieldMap, FieldLinesOfUniformFieldRunStraightDownTheGradient) {
+  // phi = u: E = -x. Lines from the "+" electrode at (0.7, 0.25) run left, parallel to the
+  // u axis; nothing is drawn right of the seed circle.
+  const ScalarField2D f = Field(100, 50, [](double u, double) { return u; });
+  FieldMapOptions o = Plain();
+  o.scale = ScaleKind::kLinear;
+  o.vmin = 0;
+  o.vmax = 1;
+  o.colormap = ColormapKind::kViridis;
+  SliceScene s = Tank();
+  s.electrodes = {{{0.7, 0.25}, +1, ""}};
+  const Image without = RenderFieldMap(SharedRenderer(), f, s, o);
+  o.field_lines = true;
+  o.lines_per_electrode = 8;
+  const Image with = RenderFieldMap(SharedRenderer(), f, s, o);
+  const FieldMapLayout L = ComputeFieldMapLayout(f, o);
+  const Vec2 e = L.ToPixel(0.7, 0.25);
+  const double seed_px = 1.5 * 0.01 * (L.plot_x1 - L.plot_x0) + 14;  // seed circle + marker
+  int left = 0, right = 0;
+  for (int y = static_cast<int>(L.plot_y0) + 4; y < L.plot_y1 - 4; ++y) {
+    for (int x = static_cast<int>(L.plot_x0) + 4; x < L.plot_x1 - 4; ++x) {
+      if (ChannelDiff(with.At(x, y), without.At(x, y)) <= 40) continue;
+      (x < e.x ? left : right) += 1;
+      // Every changed pixel left of the electrode lies on one of the 8 seed rows (+-2 px).
+      if (x < e.x - seed_px) {
+        double best = 1e9;
+        for (int k = 0; k < 8; ++k) {
+          const double th = 2 * std::numbers::pi * (k + 0.5) / 8;
+          best = std::min(best, std::fabs(y + 0.5 - L.ToPixel(0, 0.25 + 0.015 * std::sin(th)).y));
+        }
+        EXPECT_LT(best, 2.0) << "pixel " << x << "," << y;
+      }
+      if (x > e.x + seed_px) ADD_FAILURE() << "line right of the electrode at " << x << "," << y;
+    }
+  }
+  EXPECT_GT(left, 500);
 }
 
 TEST(FieldMap, TitleAndColourBarLabelsAreNotEmpty) {

@@ -1,5 +1,6 @@
 #include "tools/batch/results_table.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -145,7 +146,12 @@ ResultsTable BuildResultsTable(const Manifest& manifest, const std::filesystem::
   for (const std::string& p : manifest.parameters) table.columns.push_back(p);
   for (const char* c : {"replicate", "seed", "status", "exit_code"}) table.columns.push_back(c);
   const size_t first_metric = table.columns.size();
-  for (const std::string& m : metric_names) table.columns.push_back(m);
+  for (const std::string& m : metric_names) {
+    // A metric named like one of the batch's columns (summary.json's "seed") keeps a prefix.
+    const bool taken = std::find(table.columns.begin(), table.columns.begin() + first_metric, m) !=
+                       table.columns.begin() + first_metric;
+    table.columns.push_back(taken || m == "error" ? "summary." + m : m);
+  }
   table.columns.push_back("error");
 
   for (size_t r = 0; r < manifest.runs.size(); ++r) {

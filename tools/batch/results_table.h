@@ -39,8 +39,9 @@ struct ResultsTable {
 
 /// Builds the table of `manifest`'s runs, reading summary.json from
 /// `results_dir`/runs/<dir>/ for runs that have one. Columns: index, the swept paths,
-/// replicate, seed, status, exit_code, the metrics (first-appearance order over runs by index),
-/// error (first line of a run's error).
+/// replicate, seed, status, exit_code, the metrics (first-appearance order over runs by index;
+/// a metric named like one of these columns gets the prefix "summary."), error (first line of
+/// a run's error).
 ResultsTable BuildResultsTable(const Manifest& manifest, const std::filesystem::path& results_dir);
 
 }  // namespace shoal::batch
