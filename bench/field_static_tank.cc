@@ -9,6 +9,8 @@
 //
 //   field_static_tank --exact                  # prints "EXACT <R>"
 //   field_static_tank --solver cholmod 0.0125 0.0075   # one RESULT line per cell size h [m]
+//                                                      # and one AUTO line: the automatic choice
+//   field_static_tank --solver pfmg --tol 1e-6 0.0025  # PFMG-PCG relative tolerance (1e-10)
 //
 // Every RESULT line: tool, solver, h, cells, R, relative error, and the wall and CPU (all
 // threads) seconds from building the grid to the transfer resistance (grid + rasterised
@@ -28,6 +30,7 @@
 #include "common/error.h"
 #include "field/field_solver.h"
 #include "field/grid.h"
+#include "field/pfmg_solver.h"
 #include "field/solver_strategy.h"
 #include "tests/field/internal/neumann_box_green.h"
 
@@ -65,6 +68,7 @@ double ExactR() {
 
 int Run(int argc, char** argv) {
   std::string solver = "cholmod";
+  double tol = shoal::field::PfmgOptions{}.relative_tolerance;  // PFMG-PCG ||r|| / ||b||
   std::vector<double> hs;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -76,16 +80,23 @@ int Run(int argc, char** argv) {
       solver = argv[++i];
       continue;
     }
+    if (arg == "--tol" && i + 1 < argc) {
+      tol = std::strtod(argv[++i], nullptr);
+      continue;
+    }
     char* end = nullptr;
     const double h = std::strtod(arg.c_str(), &end);
     if (end == arg.c_str() || *end != '\0' || !(h > 0)) {
       throw shoal::InputError("field_static_tank: argument '" + arg +
-                              "' is not a positive cell size [m] (or --exact, --solver NAME)");
+                              "' is not a positive cell size [m] (or --exact, --solver NAME, --tol X)");
     }
     hs.push_back(h);
   }
   shoal::field::SolverStrategyOptions options;
   options.kind = shoal::field::ParseSolverKind(solver, {"field_static_tank --solver", 0, 0});
+  options.changed_cells_per_update = 0;  // static geometry: nothing moves
+  options.rhs_per_update = 1;            // one emitter pair
+  options.pfmg.relative_tolerance = tol;  // validated by MakeSolverFactory (InputError)
   const double exact = ExactR();
   const ElectrodePair emitter = MakePair("E", kEplus, kEminus);
   const ElectrodePair receiver = MakePair("R", kRplus, kRminus);
@@ -109,6 +120,12 @@ int Run(int argc, char** argv) {
     std::printf("RESULT shoal %s h %.6g cells %lld R %.12g rel_err %.3e wall %.4f cpu %.4f\n",
                 shoal::field::ToString(choice.kind).c_str(), h,
                 static_cast<long long>(spec.grid.num_cells()), r, r / exact - 1, wall, cpu);
+    // What the automatic strategy would pick for this grid (static geometry, one RHS).
+    shoal::field::SolverStrategyOptions auto_options = options;
+    auto_options.kind = shoal::field::SolverKind::kAuto;
+    std::printf("AUTO %s\n", shoal::field::ChooseSolver(auto_options, spec.grid.nx, spec.grid.ny,
+                                                        spec.grid.nz)
+                                  .reason.c_str());
     std::fflush(stdout);
   }
   return 0;

@@ -4,13 +4,12 @@
 // agree.
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "common/random.h"
 #include "oscillators/bifurcation.h"
@@ -99,11 +98,13 @@ void BM_NetworkStepMatrix(benchmark::State& state) {
   }
   if (!s.outcome.ok()) state.SkipWithError("network diverged");
   state.SetItemsProcessed(state.iterations() * m);
-  state.counters["gains_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * m * m,
-                         benchmark::Counter::kIsRate);
+  state.counters["gains_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * m * m, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_NetworkStepMatrix)->RangeMultiplier(10)->Range(10, 10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_NetworkStepMatrix)
+    ->RangeMultiplier(10)
+    ->Range(10, 10000)
+    ->Unit(benchmark::kMicrosecond);
 
 // 2000 alpha values in [2.8, 3.6] x (1000 transient + 1000 kept) steps of the transformed map,
 // one attempt each from U[0, 0.1) (= bench/baselines/bifurcation_diagram.py).

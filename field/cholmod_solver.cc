@@ -1,5 +1,7 @@
 #include "field/cholmod_solver.h"
 
+#include <cholmod.h>
+#include <fmt/format.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -8,18 +10,18 @@
 #include <cmath>
 #include <limits>
 
-#include <cholmod.h>
-#include <fmt/format.h>
-
 #include "common/error.h"
 
 namespace shoal::field {
 
 std::string ToString(CholmodOrdering ordering) {
   switch (ordering) {
-    case CholmodOrdering::kAuto: return "auto";
-    case CholmodOrdering::kAmd: return "amd";
-    case CholmodOrdering::kMetis: return "metis";
+    case CholmodOrdering::kAuto:
+      return "auto";
+    case CholmodOrdering::kAmd:
+      return "amd";
+    case CholmodOrdering::kMetis:
+      return "metis";
   }
   return "?";
 }
@@ -29,16 +31,18 @@ void CholmodOptions::Validate() const {
     throw InputError(fmt::format("cholmod.max_updown_rank = {}; must be >= 0", max_updown_rank));
   }
   if (max_consecutive_updowns < 1) {
-    throw InputError(fmt::format("cholmod.max_consecutive_updowns = {}; must be >= 1",
-                                 max_consecutive_updowns));
+    throw InputError(
+        fmt::format("cholmod.max_consecutive_updowns = {}; must be >= 1", max_consecutive_updowns));
   }
   if (!(updown_residual_limit > 0 && updown_residual_limit < 1)) {
     throw InputError(fmt::format("cholmod.updown_residual_limit = {}; must be in (0, 1)",
                                  updown_residual_limit));
   }
   if (!(memory_limit_bytes >= 0) || !std::isfinite(memory_limit_bytes)) {
-    throw InputError(fmt::format("cholmod.memory_limit_bytes = {}; must be >= 0 (0 = half of"
-                                 " physical memory)", memory_limit_bytes));
+    throw InputError(
+        fmt::format("cholmod.memory_limit_bytes = {}; must be >= 0 (0 = half of"
+                    " physical memory)",
+                    memory_limit_bytes));
   }
 }
 
@@ -66,7 +70,8 @@ constexpr double kSingularPivotRatio = 1e-14;
 // Maps CHOLMOD's status after `what` to a NumericalError (OK returns).
 void CheckStatus(const cholmod_common& cm, const char* what) {
   switch (cm.status) {
-    case CHOLMOD_OK: return;
+    case CHOLMOD_OK:
+      return;
     case CHOLMOD_NOT_POSDEF:
       throw NumericalError(fmt::format(
           "CHOLMOD {}: the field matrix is not positive definite (singular: a water region"
@@ -76,20 +81,23 @@ void CheckStatus(const cholmod_common& cm, const char* what) {
     case CHOLMOD_DSMALL:
       throw NumericalError(fmt::format(
           "CHOLMOD {}: a pivot of the field matrix is (near) zero, so it is singular; check for"
-          " water cells cut off by insulators or a zero ground conductance", what));
+          " water cells cut off by insulators or a zero ground conductance",
+          what));
     case CHOLMOD_OUT_OF_MEMORY:
       throw NumericalError(fmt::format(
           "CHOLMOD {}: out of memory; use a coarser grid or the iterative (PFMG) solver", what));
     case CHOLMOD_TOO_LARGE:
-      throw NumericalError(fmt::format(
-          "CHOLMOD {}: problem too large (integer overflow); use a coarser grid or the"
-          " iterative (PFMG) solver", what));
+      throw NumericalError(
+          fmt::format("CHOLMOD {}: problem too large (integer overflow); use a coarser grid or the"
+                      " iterative (PFMG) solver",
+                      what));
     case CHOLMOD_INVALID:
       throw NumericalError(fmt::format("CHOLMOD {}: invalid input (a bug in shoal)", what));
     case CHOLMOD_NOT_INSTALLED:
       throw NumericalError(fmt::format(
           "CHOLMOD {}: a required CHOLMOD module (METIS/Modify/Supernodal) is not installed;"
-          " choose the AMD ordering", what));
+          " choose the AMD ordering",
+          what));
     case CHOLMOD_GPU_PROBLEM:
       throw NumericalError(fmt::format("CHOLMOD {}: GPU failure", what));
     default:
@@ -120,7 +128,7 @@ struct CholmodSolver::Impl {
   CholmodOptions options;
   SolverStats stats;
   cholmod_common cm;
-  cholmod_sparse* A = nullptr;   // upper triangle, full-grid pattern
+  cholmod_sparse* A = nullptr;  // upper triangle, full-grid pattern
   cholmod_factor* L = nullptr;
   int nx = 0, ny = 0, nz = 0;
   bool two_d = false;
@@ -139,7 +147,10 @@ struct CholmodSolver::Impl {
     cm.print = 0;
     cm.error_handler = nullptr;
   }
-  ~Impl() { Free(); cholmod_l_finish(&cm); }
+  ~Impl() {
+    Free();
+    cholmod_l_finish(&cm);
+  }
 
   void Free() {
     if (L) cholmod_l_free_factor(&L, &cm);
@@ -149,8 +160,11 @@ struct CholmodSolver::Impl {
   int n() const { return nx * ny * nz; }
 
   // Effective conductances: faces with an inactive cell carry nothing.
-  void Extract(const FaceSystem& s, std::vector<double>* ex, std::vector<double>* ey,
-               std::vector<double>* ez, std::vector<double>* ed) const {
+  void Extract(const FaceSystem& s,
+               std::vector<double>* ex,
+               std::vector<double>* ey,
+               std::vector<double>* ez,
+               std::vector<double>* ed) const {
     ex->assign(s.gx.size(), 0.0);
     ey->assign(s.gy.size(), 0.0);
     ez->assign(s.gz.size(), 0.0);
@@ -180,14 +194,18 @@ struct CholmodSolver::Impl {
                     s.active.size() == nc && s.ground_cell >= 0 &&
                     static_cast<size_t>(s.ground_cell) < nc;
     if (!ok) {
-      throw InputError(fmt::format("CholmodSolver: FaceSystem arrays do not match its grid {} x {}"
-                                   " x {}", s.nx, s.ny, s.nz));
+      throw InputError(
+          fmt::format("CholmodSolver: FaceSystem arrays do not match its grid {} x {}"
+                      " x {}",
+                      s.nx, s.ny, s.nz));
     }
     for (const auto* v : {&s.gx, &s.gy, &s.gz}) {
       for (double g : *v) {
         if (!(g >= 0) || !std::isfinite(g)) {
-          throw NumericalError(fmt::format("CholmodSolver: face conductance {} S is negative or"
-                                           " not finite", g));
+          throw NumericalError(
+              fmt::format("CholmodSolver: face conductance {} S is negative or"
+                          " not finite",
+                          g));
         }
       }
     }
@@ -262,9 +280,9 @@ struct CholmodSolver::Impl {
     if (!L) throw NumericalError("CHOLMOD symbolic analysis failed");
     factor_nnz = cm.lnz;
     // Factor memory: values and row indices (simplicial) or the supernodal arrays.
-    const double bytes = L->is_super ? 8.0 * static_cast<double>(L->xsize) +
-                                           8.0 * static_cast<double>(L->ssize)
-                                     : 16.0 * cm.lnz + 48.0 * n();
+    const double bytes =
+        L->is_super ? 8.0 * static_cast<double>(L->xsize) + 8.0 * static_cast<double>(L->ssize)
+                    : 16.0 * cm.lnz + 48.0 * n();
     stats.memory_bytes = bytes;
     if (bytes > MemoryLimit()) {
       const double limit = MemoryLimit();
@@ -272,7 +290,8 @@ struct CholmodSolver::Impl {
       throw NumericalError(fmt::format(
           "CHOLMOD: the factor of the {} x {} x {} grid would need about {:.3g} GB ({:.3g}e6"
           " nonzeros), more than the limit of {:.3g} GB; use a coarser grid or the iterative"
-          " (PFMG) solver", nx, ny, nz, bytes / 1e9, cm.lnz / 1e6, limit / 1e9));
+          " (PFMG) solver",
+          nx, ny, nz, bytes / 1e9, cm.lnz / 1e6, limit / 1e9));
     }
     const auto* perm = static_cast<const SuiteSparse_long*>(L->Perm);
     inverse_perm.assign(n(), 0);
@@ -517,7 +536,8 @@ void CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
     if (!(worst <= kFreshResidualLimit)) {
       throw NumericalError(fmt::format(
           "CHOLMOD solve: relative residual {:.3g} (limit {:.1g}); the field matrix is too"
-          " ill-conditioned; lower raster.max_conductivity_contrast", worst, kFreshResidualLimit));
+          " ill-conditioned; lower raster.max_conductivity_contrast",
+          worst, kFreshResidualLimit));
     }
     break;
   }

@@ -1,12 +1,12 @@
 #include "field/conductivity_map.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
-
-#include <fmt/format.h>
 
 namespace shoal::field {
 
@@ -41,8 +41,8 @@ struct EntityGeometry {
 
 // Fractions of one sampled region.
 struct Fractions {
-  double insulator = 0;            // volume (or area) fraction inside insulators
-  std::vector<double> conductor;   // per candidate conductor
+  double insulator = 0;           // volume (or area) fraction inside insulators
+  std::vector<double> conductor;  // per candidate conductor
 };
 
 class Sampler {
@@ -115,7 +115,8 @@ class Sampler {
             if (axes[a]) p[a] += ((idx[a] + 0.5) / s_ - 0.5) * h_;
           }
           std::copy(full.begin(), full.end(), occ.begin());
-          for (int c : partial) occ[c] = Occupancy(SignedDistance(*materials_[candidates[c]].shape, p));
+          for (int c : partial)
+            occ[c] = Occupancy(SignedDistance(*materials_[candidates[c]].shape, p));
           // Union of insulators first, then conductors in order fill what is left.
           double ins = 0;
           for (size_t c = 0; c < candidates.size(); ++c) {
@@ -188,8 +189,8 @@ class Sampler {
 
 // Index range [lo, hi) of entities along one axis whose centres x = origin + (i + offset) h
 // lie within [low, high].
-std::pair<int, int> IndexRange(double low, double high, double origin, double h, double offset,
-                               int count) {
+std::pair<int, int> IndexRange(
+    double low, double high, double origin, double h, double offset, int count) {
   const int lo = static_cast<int>(std::floor((low - origin) / h - offset));
   const int hi = static_cast<int>(std::ceil((high - origin) / h - offset)) + 1;
   return {std::clamp(lo, 0, count), std::clamp(hi, 0, count)};
@@ -197,7 +198,7 @@ std::pair<int, int> IndexRange(double low, double high, double origin, double h,
 
 // Candidate pairs (entity index, material index) for one entity family, grouped by entity.
 struct Candidates {
-  std::vector<int> entity;                // unique entity indices, ascending
+  std::vector<int> entity;                  // unique entity indices, ascending
   std::vector<std::vector<int>> materials;  // per entity, ascending material indices
 };
 
@@ -262,8 +263,8 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
   auto centre_of = [&](int family, int i, int j, int k) -> Eigen::Vector3d {
     double off[3] = {0.5, 0.5, 0.5};
     if (family < 3) off[family] = 0.0;
-    Eigen::Vector3d p = grid.origin_W + Eigen::Vector3d((i + off[0]) * h, (j + off[1]) * h,
-                                                        (k + off[2]) * h);
+    Eigen::Vector3d p =
+        grid.origin_W + Eigen::Vector3d((i + off[0]) * h, (j + off[1]) * h, (k + off[2]) * h);
     if (two_d) p.z() = z_mid;
     return p;
   };
@@ -280,8 +281,10 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
       int r[3][2];
       for (int a = 0; a < 3; ++a) {
         if (two_d && a == 2) {
-          if (z_mid < lo.z() - h || z_mid > hi.z() + h) r[a][0] = r[a][1] = 0;
-          else r[a][0] = 0, r[a][1] = 1;
+          if (z_mid < lo.z() - h || z_mid > hi.z() + h)
+            r[a][0] = r[a][1] = 0;
+          else
+            r[a][0] = 0, r[a][1] = 1;
           continue;
         }
         const double off = (family == a) ? 0.0 : 0.5;
@@ -442,8 +445,10 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
   if (options.ground_point_W) {
     const Eigen::Vector3d p = *options.ground_point_W;
     if (!grid.Contains_W(p)) {
-      throw InputError(fmt::format("raster.ground_point ({:.4g}, {:.4g}, {:.4g}) m is outside the"
-                                   " tank", p.x(), p.y(), p.z()));
+      throw InputError(
+          fmt::format("raster.ground_point ({:.4g}, {:.4g}, {:.4g}) m is outside the"
+                      " tank",
+                      p.x(), p.y(), p.z()));
     }
     const Eigen::Vector3d local = (p - grid.origin_W) / h;
     const int i = std::clamp(static_cast<int>(std::floor(local.x())), 0, nx - 1);
@@ -451,13 +456,16 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
     const int k = two_d ? 0 : std::clamp(static_cast<int>(std::floor(local.z())), 0, nz - 1);
     const int c = grid.CellIndex(i, j, k);
     if (!sys.active[c]) {
-      throw InputError(fmt::format("raster.ground_point ({:.4g}, {:.4g}, {:.4g}) m lies inside an"
-                                   " insulator; it must be in water", p.x(), p.y(), p.z()));
+      throw InputError(
+          fmt::format("raster.ground_point ({:.4g}, {:.4g}, {:.4g}) m lies inside an"
+                      " insulator; it must be in water",
+                      p.x(), p.y(), p.z()));
     }
     sys.ground_cell = c;
     ground_component = label[c];
   } else {
-    ground_component = static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
+    ground_component =
+        static_cast<int>(std::max_element(sizes.begin(), sizes.end()) - sizes.begin());
     sys.ground_cell = first_cell[ground_component];
   }
   sys.ground_conductance = sigma_water * thickness;

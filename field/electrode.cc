@@ -1,8 +1,8 @@
 #include "field/electrode.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace shoal::field {
 
@@ -15,9 +15,9 @@ void ValidateElectrode(const Electrode& e) {
                                           e.name, e.radius));
   }
   if (!std::isfinite(e.contact_resistance) || e.contact_resistance < 0) {
-    throw InputError(e.where,
-                     fmt::format("electrode '{}': contact_resistance = {} ohm; must be >= 0",
-                                 e.name, e.contact_resistance));
+    throw InputError(
+        e.where, fmt::format("electrode '{}': contact_resistance = {} ohm; must be >= 0", e.name,
+                             e.contact_resistance));
   }
 }
 

@@ -1,13 +1,12 @@
 #include "field/field_solver.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
-
-#include <fmt/format.h>
 
 #include "field/cholmod_solver.h"
 #include "field/internal/lattice_green.h"
@@ -76,16 +75,19 @@ FieldSolver::FieldSolver(const FieldSpec& spec) : impl_(std::make_unique<Impl>()
     throw InputError(spec.where, e.what());
   }
   if (!(spec.memory_limit_bytes >= 0)) {
-    throw InputError(spec.where, fmt::format("memory_limit_bytes = {}; must be >= 0",
-                                             spec.memory_limit_bytes));
+    throw InputError(spec.where,
+                     fmt::format("memory_limit_bytes = {}; must be >= 0", spec.memory_limit_bytes));
   }
   const double limit = spec.memory_limit_bytes > 0 ? spec.memory_limit_bytes : HalfPhysicalMemory();
   const double need = EstimateGridMemoryBytes(g, 1);
   if (need > limit) {
-    throw InputError(spec.where, fmt::format(
-        "grid {} x {} x {} = {} cells needs about {:.3g} GB for the conductivity map, operator"
-        " and vectors (before any factor), more than the memory limit of {:.3g} GB; use a"
-        " larger cell size", g.nx, g.ny, g.nz, g.num_cells(), need / 1e9, limit / 1e9));
+    throw InputError(
+        spec.where,
+        fmt::format(
+            "grid {} x {} x {} = {} cells needs about {:.3g} GB for the conductivity map, operator"
+            " and vectors (before any factor), more than the memory limit of {:.3g} GB; use a"
+            " larger cell size",
+            g.nx, g.ny, g.nz, g.num_cells(), need / 1e9, limit / 1e9));
   }
   impl_->spec = spec;
   if (!impl_->spec.solver_factory) impl_->spec.solver_factory = MakeCholmodFactory();
@@ -126,19 +128,19 @@ CellStencil FieldSolver::Stencil(const Electrode& e) const {
   if (!g.Contains_W(e.p_W)) {
     const Eigen::Vector3d hi = g.origin_W + g.size();
     throw InputError(e.where, fmt::format("electrode '{}' at {} is outside the water of the tank"
-                                          " [{}, {}]", e.name, Where(e.p_W), Where(g.origin_W),
-                                          Where(hi)));
+                                          " [{}, {}]",
+                                          e.name, Where(e.p_W), Where(g.origin_W), Where(hi)));
   }
   const double cap = m.spec.raster.max_conductivity_contrast;
   for (const Shape& s : m.shapes) {
     const bool insulator = s.conductivity < m.spec.water_conductivity / cap;
-    if (insulator && SignedDistance(s, g.is_2d() ? Eigen::Vector3d(e.p_W.x(), e.p_W.y(),
-                                                                   g.origin_W.z() +
-                                                                       0.5 * g.sheet_depth)
-                                                 : e.p_W) < 0) {
+    if (insulator &&
+        SignedDistance(s, g.is_2d() ? Eigen::Vector3d(e.p_W.x(), e.p_W.y(),
+                                                      g.origin_W.z() + 0.5 * g.sheet_depth)
+                                    : e.p_W) < 0) {
       throw InputError(e.where, fmt::format("electrode '{}' at {} is inside the insulator '{}';"
-                                            " electrodes must touch water", e.name, Where(e.p_W),
-                                            s.name));
+                                            " electrodes must touch water",
+                                            e.name, Where(e.p_W), s.name));
     }
   }
   // Trilinear weights on the surrounding cell centres, clamped at the walls.
@@ -164,10 +166,12 @@ CellStencil FieldSolver::Stencil(const Electrode& e) const {
         if (w <= 0) continue;
         const int c = g.CellIndex(i0[0] + dx, i0[1] + dy, i0[2] + dz);
         if (m.map.cell_state[c] == CellState::kSealedPocket) {
-          throw InputError(e.where, fmt::format(
-              "electrode '{}' at {} is in a water pocket sealed off from the rest of the tank by"
-              " insulators; no current can flow between it and the other electrodes",
-              e.name, Where(e.p_W)));
+          throw InputError(
+              e.where,
+              fmt::format("electrode '{}' at {} is in a water pocket sealed off from the rest of "
+                          "the tank by"
+                          " insulators; no current can flow between it and the other electrodes",
+                          e.name, Where(e.p_W)));
         }
         if (!m.map.system.active[c]) continue;
         st.terms.emplace_back(c, w);

@@ -40,15 +40,15 @@ namespace shoal::field {
 
 /// Everything that defines a field problem except the moving parts (shapes, electrodes).
 struct FieldSpec {
-  Grid grid;                        ///< from MakeTankGrid
-  double water_conductivity = 0.05; ///< [S/m], range [0.005, 5]
+  Grid grid;                         ///< from MakeTankGrid
+  double water_conductivity = 0.05;  ///< [S/m], range [0.005, 5]
   RasterOptions raster;
   /// Makes the linear solver; empty = CHOLMOD (MakeCholmodFactory()).
   LinearSolverFactory solver_factory;
   /// Memory budget for the grid arrays [bytes]; 0 = half of the physical memory. A grid whose
   /// estimate (EstimateGridMemoryBytes) exceeds it is refused before anything is allocated.
   double memory_limit_bytes = 0;
-  SourceLocation where;             ///< prefix for messages about the spec
+  SourceLocation where;  ///< prefix for messages about the spec
 };
 
 /// Estimated bytes of the conductivity map, operator and solve vectors of `grid` with

@@ -1,16 +1,14 @@
 #include "field/grid.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <limits>
 #include <string>
 
-#include <fmt/format.h>
-
 namespace shoal::field {
 
-Eigen::Vector3d Grid::size() const {
-  return {nx * h, ny * h, is_2d() ? sheet_depth : nz * h};
-}
+Eigen::Vector3d Grid::size() const { return {nx * h, ny * h, is_2d() ? sheet_depth : nz * h}; }
 
 Eigen::Vector3d Grid::CellCentre_W(int i, int j, int k) const {
   const double z = is_2d() ? 0.5 * sheet_depth : (k + 0.5) * h;
@@ -39,8 +37,8 @@ Grid MakeTankGrid(const Eigen::Vector3d& origin_W,
   int n[3] = {1, 1, 1};
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(size[a]) || size[a] <= 0) {
-      throw InputError(where, fmt::format("tank size {} = {} m; must be > 0 and finite",
-                                          kAxis[a], size[a]));
+      throw InputError(
+          where, fmt::format("tank size {} = {} m; must be > 0 and finite", kAxis[a], size[a]));
     }
     if (two_d && a == 2) break;
     const double cells = size[a] / h;
@@ -51,8 +49,8 @@ Grid MakeTankGrid(const Eigen::Vector3d& origin_W,
                                           kAxis[a], size[a], cells, h));
     }
     if (rounded > std::numeric_limits<int>::max()) {
-      throw InputError(where, fmt::format("tank size {} = {} m is {:.3g} cells; too many",
-                                          kAxis[a], size[a], cells));
+      throw InputError(where, fmt::format("tank size {} = {} m is {:.3g} cells; too many", kAxis[a],
+                                          size[a], cells));
     }
     n[a] = static_cast<int>(rounded);
   }

@@ -15,10 +15,10 @@
 namespace shoal::field {
 
 struct Grid {
-  int nx = 0, ny = 0, nz = 1;  ///< cells per axis (nz = 1 in 2D)
-  double h = 0;                ///< cell edge [m]
+  int nx = 0, ny = 0, nz = 1;                          ///< cells per axis (nz = 1 in 2D)
+  double h = 0;                                        ///< cell edge [m]
   Eigen::Vector3d origin_W = Eigen::Vector3d::Zero();  ///< low corner of the tank, world [m]
-  double sheet_depth = 0;      ///< 2D: water depth [m] (> 0); 3D: 0
+  double sheet_depth = 0;                              ///< 2D: water depth [m] (> 0); 3D: 0
 
   bool is_2d() const { return sheet_depth > 0; }
   /// nx * ny * nz, computed in 64 bits (a grid may be too large for an int index).

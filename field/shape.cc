@@ -1,38 +1,42 @@
 #include "field/shape.h"
 
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-
-#include <Eigen/Dense>
-#include <fmt/format.h>
 
 namespace shoal::field {
 
 std::string ToString(ShapeKind kind) {
   switch (kind) {
-    case ShapeKind::kSphere: return "sphere";
-    case ShapeKind::kBox: return "box";
-    case ShapeKind::kCapsule: return "capsule";
-    case ShapeKind::kCylinder: return "cylinder";
+    case ShapeKind::kSphere:
+      return "sphere";
+    case ShapeKind::kBox:
+      return "box";
+    case ShapeKind::kCapsule:
+      return "capsule";
+    case ShapeKind::kCylinder:
+      return "cylinder";
   }
   return "?";
 }
 
 ShapeKind ParseShapeKind(std::string_view name, const SourceLocation& where) {
-  for (ShapeKind k : {ShapeKind::kSphere, ShapeKind::kBox, ShapeKind::kCapsule,
-                      ShapeKind::kCylinder}) {
+  for (ShapeKind k :
+       {ShapeKind::kSphere, ShapeKind::kBox, ShapeKind::kCapsule, ShapeKind::kCylinder}) {
     if (name == ToString(k)) return k;
   }
-  throw InputError(where, fmt::format("shape = '{}'; must be one of sphere, box, capsule, cylinder",
-                                      name));
+  throw InputError(
+      where, fmt::format("shape = '{}'; must be one of sphere, box, capsule, cylinder", name));
 }
 
 namespace {
 void RequirePositive(const Shape& s, const char* key, double value) {
   if (!std::isfinite(value) || value <= 0) {
-    throw InputError(s.where, fmt::format("shape '{}': {} = {} m; must be > 0 and finite", s.name,
-                                          key, value));
+    throw InputError(
+        s.where, fmt::format("shape '{}': {} = {} m; must be > 0 and finite", s.name, key, value));
   }
 }
 }  // namespace
@@ -53,7 +57,9 @@ void ValidateShape(const Shape& s) {
                                           s.name, s.conductivity));
   }
   switch (s.kind) {
-    case ShapeKind::kSphere: RequirePositive(s, "radius", s.radius); break;
+    case ShapeKind::kSphere:
+      RequirePositive(s, "radius", s.radius);
+      break;
     case ShapeKind::kBox:
       RequirePositive(s, "half_extents.x", s.half_extents.x());
       RequirePositive(s, "half_extents.y", s.half_extents.y());
@@ -70,7 +76,8 @@ void ValidateShape(const Shape& s) {
 double SignedDistance(const Shape& s, const Eigen::Vector3d& p_W) {
   const Eigen::Vector3d p = s.R_WB.transpose() * (p_W - s.p_W);  // body frame
   switch (s.kind) {
-    case ShapeKind::kSphere: return p.norm() - s.radius;
+    case ShapeKind::kSphere:
+      return p.norm() - s.radius;
     case ShapeKind::kBox: {
       const Eigen::Vector3d q = p.cwiseAbs() - s.half_extents;
       return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
@@ -91,8 +98,12 @@ double SignedDistance(const Shape& s, const Eigen::Vector3d& p_W) {
 std::pair<Eigen::Vector3d, Eigen::Vector3d> BoundingBox_W(const Shape& s) {
   Eigen::Vector3d half = Eigen::Vector3d::Zero();
   switch (s.kind) {
-    case ShapeKind::kSphere: half.setConstant(s.radius); break;
-    case ShapeKind::kBox: half = s.R_WB.cwiseAbs() * s.half_extents; break;
+    case ShapeKind::kSphere:
+      half.setConstant(s.radius);
+      break;
+    case ShapeKind::kBox:
+      half = s.R_WB.cwiseAbs() * s.half_extents;
+      break;
     case ShapeKind::kCapsule:
       // Segment along body z, swept by a sphere.
       half = s.R_WB.col(2).cwiseAbs() * s.half_length + Eigen::Vector3d::Constant(s.radius);
@@ -114,11 +125,14 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> BoundingBox_W(const Shape& s) {
 double Volume(const Shape& s) {
   constexpr double kPi = std::numbers::pi;
   switch (s.kind) {
-    case ShapeKind::kSphere: return 4.0 / 3.0 * kPi * std::pow(s.radius, 3);
-    case ShapeKind::kBox: return 8.0 * s.half_extents.prod();
+    case ShapeKind::kSphere:
+      return 4.0 / 3.0 * kPi * std::pow(s.radius, 3);
+    case ShapeKind::kBox:
+      return 8.0 * s.half_extents.prod();
     case ShapeKind::kCapsule:
       return kPi * s.radius * s.radius * (2 * s.half_length + 4.0 / 3.0 * s.radius);
-    case ShapeKind::kCylinder: return kPi * s.radius * s.radius * 2 * s.half_length;
+    case ShapeKind::kCylinder:
+      return kPi * s.radius * s.radius * 2 * s.half_length;
   }
   return 0;
 }

@@ -24,11 +24,11 @@ std::string ToString(ShapeKind kind);
 ShapeKind ParseShapeKind(std::string_view name, const SourceLocation& where = {});
 
 struct Shape {
-  std::string name;                   ///< for messages
+  std::string name;  ///< for messages
   ShapeKind kind = ShapeKind::kSphere;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();     ///< centre, world [m]
-  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();  ///< body -> world rotation
-  double radius = 0;                  ///< sphere, capsule, cylinder [m]
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();           ///< centre, world [m]
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();      ///< body -> world rotation
+  double radius = 0;                                       ///< sphere, capsule, cylinder [m]
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  ///< box half sizes, body frame [m]
   /// Capsule: half length of the axis segment (total length 2 (half_length + radius));
   /// cylinder: half height [m].
@@ -36,7 +36,7 @@ struct Shape {
   /// [S/m]; 0 = perfect insulator. Conductors above FieldOptions::max_conductivity_contrast
   /// times the water conductivity are treated as that cap (see conductivity_map.h).
   double conductivity = 0;
-  SourceLocation where;               ///< where the shape was defined (for messages)
+  SourceLocation where;  ///< where the shape was defined (for messages)
 };
 
 /// Throws InputError (prefixed by shape.where, naming the shape and key) when a dimension is

@@ -23,15 +23,16 @@ void WriteVti(const std::filesystem::path& path,
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
   const std::string extent = fmt::format("0 {} 0 {} 0 {}", grid.nx, grid.ny, grid.nz);
-  out += fmt::format("  <ImageData WholeExtent=\"{}\" Origin=\"{:.17g} {:.17g} {:.17g}\""
-                     " Spacing=\"{:.17g} {:.17g} {:.17g}\">\n",
-                     extent, grid.origin_W.x(), grid.origin_W.y(), grid.origin_W.z(), grid.h,
-                     grid.h, dz);
+  out += fmt::format(
+      "  <ImageData WholeExtent=\"{}\" Origin=\"{:.17g} {:.17g} {:.17g}\""
+      " Spacing=\"{:.17g} {:.17g} {:.17g}\">\n",
+      extent, grid.origin_W.x(), grid.origin_W.y(), grid.origin_W.z(), grid.h, grid.h, dz);
   out += fmt::format("    <Piece Extent=\"{}\">\n      <CellData>\n", extent);
   for (const VtiCellArray& a : arrays) {
-    out += fmt::format("        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\""
-                       " format=\"ascii\">\n",
-                       a.name, a.components);
+    out += fmt::format(
+        "        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\""
+        " format=\"ascii\">\n",
+        a.name, a.components);
     for (size_t i = 0; i < a.values.size(); ++i) {
       out += fmt::format("{:.17g}", a.values[i]);
       out += (i + 1) % 6 == 0 || i + 1 == a.values.size() ? '\n' : ' ';
@@ -48,7 +49,8 @@ void WriteFieldsVti(const std::filesystem::path& path,
                     const ConductivityMap& map) {
   const size_t n = static_cast<size_t>(grid.num_cells());
   std::vector<VtiCellArray> arrays(5);
-  arrays[0] = {"phi", 1, std::vector<double>(fields.phi.data(), fields.phi.data() + fields.phi.size())};
+  arrays[0] = {"phi", 1,
+               std::vector<double>(fields.phi.data(), fields.phi.data() + fields.phi.size())};
   arrays[1] = {"E", 3, std::vector<double>(fields.E.data(), fields.E.data() + fields.E.size())};
   arrays[2] = {"J", 3, std::vector<double>(fields.J.data(), fields.J.data() + fields.J.size())};
   arrays[3] = {"sigma", 1, map.cell_sigma};

@@ -3,13 +3,13 @@
 // conditions, a transient, then the kept states of one device, written as CSV "param,x".
 // Diverged attempts are left out (their count goes to stderr). OpenMP-parallel, bitwise
 // identical for any thread count (oscillators/bifurcation.h).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <memory>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -56,9 +56,9 @@ int RunBifurcation(const BifurcationArgs& a) {
     throw shoal::InputError(fmt::format("--values = {}; must be in [1, 1000000]", a.values));
   }
   if (a.values == 1 && a.from != a.to) {
-    throw shoal::InputError(fmt::format(
-        "--values = 1 with --from = {} != --to = {}; give equal ends or more values", a.from,
-        a.to));
+    throw shoal::InputError(
+        fmt::format("--values = 1 with --from = {} != --to = {}; give equal ends or more values",
+                    a.from, a.to));
   }
   if (a.attempts < 1 || a.attempts > 1000000) {
     throw shoal::InputError(fmt::format("--attempts = {}; must be in [1, 1000000]", a.attempts));
@@ -76,9 +76,9 @@ int RunBifurcation(const BifurcationArgs& a) {
   }
   const double samples = static_cast<double>(a.values) * a.attempts * a.keep;
   if (samples > kMaxSamples) {
-    throw shoal::InputError(fmt::format(
-        "--values x --attempts x --keep = {:.0f} samples; must be <= {:.0f}", samples,
-        kMaxSamples));
+    throw shoal::InputError(
+        fmt::format("--values x --attempts x --keep = {:.0f} samples; must be <= {:.0f}", samples,
+                    kMaxSamples));
   }
   if (a.output.empty()) throw shoal::InputError("--output is required (CSV file path)");
 
@@ -89,12 +89,12 @@ int RunBifurcation(const BifurcationArgs& a) {
   if (spec.parameter == P::kK2 && base.coupling != osc::CouplingKind::kNeighbour) {
     throw shoal::InputError("--param = k2 needs --coupling = neighbour (k2 x^{i+1} coupling)");
   }
-  if (spec.parameter == P::kE && (base.coupling != osc::CouplingKind::kPerDipole ||
-                                  !base.random_gains)) {
+  if (spec.parameter == P::kE &&
+      (base.coupling != osc::CouplingKind::kPerDipole || !base.random_gains)) {
     throw shoal::InputError("--param = e needs --coupling = per-dipole --random-gains");
   }
-  if (spec.parameter == P::kGain && (base.coupling != osc::CouplingKind::kPerDipole ||
-                                     base.random_gains)) {
+  if (spec.parameter == P::kGain &&
+      (base.coupling != osc::CouplingKind::kPerDipole || base.random_gains)) {
     throw shoal::InputError("--param = gain needs --coupling = per-dipole with explicit --gains");
   }
   if ((spec.parameter == P::kGamma || spec.parameter == P::kMirrorGain) && !base.mirror.enabled) {
@@ -120,8 +120,8 @@ int RunBifurcation(const BifurcationArgs& a) {
   }
   if (a.device < 0 || (spec.parameter != P::kM && a.device >= base.num_devices) ||
       (spec.parameter == P::kM && a.device >= std::min(a.from, a.to))) {
-    throw shoal::InputError(fmt::format(
-        "--device = {}; must be in [0, m - 1] for every swept network", a.device));
+    throw shoal::InputError(
+        fmt::format("--device = {}; must be in [0, m - 1] for every swept network", a.device));
   }
   spec.from = a.from;
   spec.to = a.to;

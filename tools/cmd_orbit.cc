@@ -6,14 +6,14 @@
 //   received^i_n = x^i_{n+1} - f(x^i_n) - k3 x^i_{n-1} - k4 x^i_{n-2}
 // i.e. the coupling term (sum_j g^j x^j_n, G x_n or k2 x^{i+1}_n) plus the mirror term, exactly
 // as the device saw it in any update order (with x_{-1} = x_{-2} = x_0).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -67,8 +67,8 @@ Eigen::VectorXd InitialConditions(const OrbitArgs& a, int m) {
   } else if (given.size() == static_cast<size_t>(m)) {
     for (int i = 0; i < m; ++i) x0[i] = given[static_cast<size_t>(i)];
   } else {
-    throw shoal::InputError(fmt::format("--x0 has {} values; must have 1 or --m = {} values",
-                                        given.size(), m));
+    throw shoal::InputError(
+        fmt::format("--x0 has {} values; must have 1 or --m = {} values", given.size(), m));
   }
   return x0;
 }
@@ -82,8 +82,8 @@ int RunOrbit(const OrbitArgs& a) {
   const int m = spec.num_devices;
   if (static_cast<double>(a.steps + 1) * m > kMaxRows) {
     throw shoal::InputError(fmt::format(
-        "--steps = {} with --m = {} gives {} CSV rows; (steps + 1) * m must be <= {:.0f}",
-        a.steps, m, static_cast<double>(a.steps + 1) * m, kMaxRows));
+        "--steps = {} with --m = {} gives {} CSV rows; (steps + 1) * m must be <= {:.0f}", a.steps,
+        m, static_cast<double>(a.steps + 1) * m, kMaxRows));
   }
   if (a.output.empty()) throw shoal::InputError("--output is required (CSV file path)");
   const osc::NetworkModel model(spec);
@@ -118,7 +118,8 @@ int RunOrbit(const OrbitArgs& a) {
 }
 
 static shoal::tools::CommandRegistrar reg(
-    "orbit", "Iterate a map or network and write the time series (step,device,x,received) as CSV",
+    "orbit",
+    "Iterate a map or network and write the time series (step,device,x,received) as CSV",
     [](CLI::App& sub) {
       auto a = std::make_shared<OrbitArgs>();
       shoal::tools::AddNetworkOptions(sub, a->net);
@@ -127,8 +128,7 @@ static shoal::tools::CommandRegistrar reg(
           ->delimiter(',');
       auto* lo = sub.add_option("--x0-lo", a->x0_lo, "Random initial conditions U[lo, hi)");
       auto* hi = sub.add_option("--x0-hi", a->x0_hi, "Random initial conditions U[lo, hi)");
-      sub.add_option("--seed", a->seed, "Seed of random initial conditions")
-          ->capture_default_str();
+      sub.add_option("--seed", a->seed, "Seed of random initial conditions")->capture_default_str();
       sub.add_option("-o,--output", a->output, "CSV file to write")->required();
       return [a, lo, hi]() {
         a->random_x0 = lo->count() > 0 || hi->count() > 0;

@@ -1,11 +1,11 @@
 // `shoal paper`: recompute every checkable numeric claim of the paper's Sec. II and write the
 // verdict table as <dir>/paper-claims.md and <dir>/paper-claims.json (tools/paper_claims.h).
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
-
-#include <fmt/format.h>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -53,7 +53,8 @@ int RunPaper(const PaperArgs& args) {
 }
 
 static shoal::tools::CommandRegistrar reg(
-    "paper", "Recompute the numeric claims of the paper's Sec. II and write the verdict table",
+    "paper",
+    "Recompute the numeric claims of the paper's Sec. II and write the verdict table",
     [](CLI::App& sub) {
       auto args = std::make_shared<PaperArgs>();
       sub.add_option("-o,--output", args->output,

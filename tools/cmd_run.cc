@@ -69,17 +69,25 @@ class MapRenderer : public engine::RunObserver {
   MapRenderer(const engine::SceneSpec& scene, std::filesystem::path dir, bool render, bool progress)
       : scene_(scene), dir_(std::move(dir)), render_(render), progress_(progress) {}
 
+  // A picture that cannot be drawn (no OSMesa, bad slice) must not lose the simulation: warn
+  // once and stop rendering.
   void OnFieldSnapshot(const FieldSnapshot& s) override {
     if (!render_) return;
-    if (!renderer_) renderer_ = std::make_unique<render::Renderer>();
-    if (s.reason == "field_map") {
-      for (const engine::FieldMapSpec& m : scene_.output.field_maps) {
-        for (double t : m.times) {
-          if (t <= s.time + 1e-12 && t > s.time - scene_.simulation.dt - 1e-12) Write(s, &m);
+    try {
+      if (!renderer_) renderer_ = std::make_unique<render::Renderer>();
+      if (s.reason == "field_map") {
+        for (const engine::FieldMapSpec& m : scene_.output.field_maps) {
+          for (double t : m.times) {
+            if (t <= s.time + 1e-12 && t > s.time - scene_.simulation.dt - 1e-12) Write(s, &m);
+          }
         }
+      } else {
+        Write(s, nullptr);
       }
-    } else {
-      Write(s, nullptr);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "shoal run: warning: field map at t = %.4f s not written: %s; "
+                   "rendering disabled for this run\n", s.time, e.what());
+      render_ = false;
     }
   }
 

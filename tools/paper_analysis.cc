@@ -1,11 +1,10 @@
 #include "tools/paper_analysis.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <vector>
-
-#include <Eigen/Dense>
 
 #include "common/error.h"
 #include "oscillators/map.h"
@@ -48,8 +47,10 @@ std::string_view ToString(BifurcationType type) {
 }
 
 BifurcationPoint BisectBifurcation(
-    const std::function<double(double, std::complex<double>*)>& radius, double stable,
-    double unstable, double tolerance) {
+    const std::function<double(double, std::complex<double>*)>& radius,
+    double stable,
+    double unstable,
+    double tolerance) {
   std::complex<double> lambda;
   const double r_stable = radius(stable, &lambda);
   std::complex<double> dummy;
@@ -79,7 +80,9 @@ BifurcationPoint BisectBifurcation(
   return point;
 }
 
-double CoupledPairMinRadius(double alpha, double k2, const osc::SecondIterateOptions& options,
+double CoupledPairMinRadius(double alpha,
+                            double k2,
+                            const osc::SecondIterateOptions& options,
                             std::complex<double>* critical) {
   const auto states = osc::CoupledPairStationaryStates(alpha, k2, options);
   double best = std::numeric_limits<double>::infinity();
@@ -96,8 +99,8 @@ double CoupledPairMinRadius(double alpha, double k2, const osc::SecondIterateOpt
   return best;
 }
 
-DelayedPeriodTwo SolveDelayedPeriodTwo(osc::DelayedForm form, double alpha, double k3, double k4,
-                                       double p0, double q0) {
+DelayedPeriodTwo SolveDelayedPeriodTwo(
+    osc::DelayedForm form, double alpha, double k3, double k4, double p0, double q0) {
   const osc::MapKind kind = osc::MapOf(form);
   // Residual of the 2-cycle (x_{n+1} = p when x_n = q, x_{n-1} = p, x_{n-2} = q):
   //   r1 = f(q) + k3 p + k4 q - p,  r2 = f(p) + k3 q + k4 p - q.
@@ -133,8 +136,8 @@ DelayedPeriodTwo SolveDelayedPeriodTwo(osc::DelayedForm form, double alpha, doub
   return out;
 }
 
-BifurcationPoint DelayedFirstBifurcation(osc::DelayedForm form, double k3, double k4, double lo,
-                                         double hi) {
+BifurcationPoint DelayedFirstBifurcation(
+    osc::DelayedForm form, double k3, double k4, double lo, double hi) {
   auto radius = [&](double alpha, std::complex<double>* critical) {
     const auto states = osc::DelayedStationaryStates(form, alpha, k3, k4);
     SHOAL_CHECK(!states.empty() && states[0].x == 0.0) << "x = 0 must be listed first";
@@ -145,8 +148,8 @@ BifurcationPoint DelayedFirstBifurcation(osc::DelayedForm form, double k3, doubl
   return BisectBifurcation(radius, lo, hi, 1e-12);
 }
 
-BifurcationPoint DelayedSecondBifurcation(osc::DelayedForm form, double k3, double k4,
-                                          double start, double hi) {
+BifurcationPoint DelayedSecondBifurcation(
+    osc::DelayedForm form, double k3, double k4, double start, double hi) {
   const osc::MapKind kind = osc::MapOf(form);
   // Find the attracting 2-cycle at `start` by iteration (x_{-1} = x_{-2} = x_0 = 0.05).
   double x = 0.05, y = 0.05, z = 0.05;

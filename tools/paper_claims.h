@@ -35,8 +35,8 @@ struct PaperClaim {
   std::string paper_value;  ///< the value the paper states ("" when qualitative)
   std::string shoal_value;  ///< what shoal computes (human-readable)
   Verdict verdict = Verdict::kAmbiguous;
-  std::string reading;      ///< model reading / definitions used, and why the verdict
-  std::string test;         ///< the test that backs the row, or why there is none
+  std::string reading;  ///< model reading / definitions used, and why the verdict
+  std::string test;     ///< the test that backs the row, or why there is none
   /// Machine-readable computed values (also written to the JSON), e.g. {"k2_pd": -0.21005}.
   std::map<std::string, double> values;
 };
@@ -44,10 +44,10 @@ struct PaperClaim {
 /// Sizes of the numerical experiments behind the claims. The defaults are the paper's
 /// (100 attempts per point, initial conditions in [0, 0.1]).
 struct PaperClaimsOptions {
-  int attempts = 100;            ///< random restarts per parameter value, >= 1
-  int64_t coll_steps = 10000;    ///< steps per fig:Coll attempt (all transient but the last), >= 100
-  int64_t transient = 5000;      ///< transient of the period classifications, >= 100
-  uint64_t seed = 1;             ///< seed of every random draw (StreamSeed per item)
+  int attempts = 100;          ///< random restarts per parameter value, >= 1
+  int64_t coll_steps = 10000;  ///< steps per fig:Coll attempt (all transient but the last), >= 100
+  int64_t transient = 5000;    ///< transient of the period classifications, >= 100
+  uint64_t seed = 1;           ///< seed of every random draw (StreamSeed per item)
   /// Throws shoal::InputError "<where>.<field> = <value>; must be <range>".
   void Validate(std::string_view where = "paper") const;
 };

@@ -1,12 +1,12 @@
 // Claims about networks of m > 2 devices (Sec. II-B end, Sec. II-C end): fig:Coll1, fig:Coll2
 // and fig:CollMirror, all with g^j = e - Random() (eq:couplingTermRandom), alpha = 3.1 and
 // initial conditions random in [0, 0.1].
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <span>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -21,8 +21,8 @@ namespace shoal::tools {
 namespace {
 
 constexpr double kAlpha = 3.1;
-constexpr double kE = -0.01;      // fig:Coll1, fig:CollMirror
-constexpr int kRecord = 64;       // kept steps per attempt for the period-2 ratio
+constexpr double kE = -0.01;  // fig:Coll1, fig:CollMirror
+constexpr int kRecord = 64;   // kept steps per attempt for the period-2 ratio
 
 osc::NetworkSpec CollSpec(int m, double e) {
   osc::NetworkSpec spec;
@@ -31,7 +31,7 @@ osc::NetworkSpec CollSpec(int m, double e) {
   spec.coupling = osc::CouplingKind::kPerDipole;
   spec.random_gains = true;
   spec.gain_e = e;
-  spec.gain_spread = 3e-3;  // Random() in [0, 3e-3) (eq:couplingTermRandom)
+  spec.gain_spread = 3e-3;   // Random() in [0, 3e-3) (eq:couplingTermRandom)
   spec.include_self = true;  // eq:coupl121 sums over all j (k1 not calibrated, as stated)
   return spec;
 }
@@ -120,8 +120,9 @@ PaperClaim Coll1Claim(const PaperClaimsOptions& options) {
   PaperClaim row;
   row.id = "coll1-ratio-vs-m";
   row.label = "fig:Coll1";
-  row.claim = "x_{n-1}/x_n shows a clear dependence on m (m = 2..30, e = -0.01, 100 attempts, "
-              "alpha = 3.1, ICs in [0, 0.1]), even with different distances between robots";
+  row.claim =
+      "x_{n-1}/x_n shows a clear dependence on m (m = 2..30, e = -0.01, 100 attempts, "
+      "alpha = 3.1, ICs in [0, 0.1]), even with different distances between robots";
   row.paper_value = "clear dependence on m";
   row.shoal_value = fmt::format(
       "mean ratio {:.4f} (m=2), {:.4f} (m=5), {:.4f} (m=10), {:.4f} (m=15), {:.4f} (m=20); "
@@ -130,19 +131,19 @@ PaperClaim Coll1Claim(const PaperClaimsOptions& options) {
       last >= 0 ? static_cast<int>(c.values[static_cast<size_t>(last)]) : 0, first_bad);
   for (size_t k = 0; k < c.values.size(); ++k) {
     row.values[fmt::format("mean_ratio_m{}", static_cast<int>(c.values[k]))] = c.mean_ratio[k];
-    row.values[fmt::format("not_period2_m{}", static_cast<int>(c.values[k]))] =
-        c.not_period_two[k];
+    row.values[fmt::format("not_period2_m{}", static_cast<int>(c.values[k]))] = c.not_period_two[k];
   }
   row.values["monotone_up_to_m"] = last >= 0 ? c.values[static_cast<size_t>(last)] : 0.0;
   row.values["first_m_not_period2"] = first_bad;
   row.verdict = last >= 10 ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  row.reading = "Ratio R = x_{n-1}/x_n at the step where x_n is the low value of the period-2 "
-                "motion (= x_high/x_low; the paper does not say which phase), device 1, after "
-                "all but the last 64 steps, averaged over attempts. The sum in eq:coupl121 "
-                "includes j = i. All devices synchronise, so R is that of x' = f(x) + G x with "
-                "G = sum g^j ~ m (e - 1.5e-3): a smooth function of m. Beyond G* = "
-                "((2-a)^2 + 2a - 9)/(2a) = -0.2565 (m ~ 22) the synchronous 2-cycle is "
-                "transversally unstable and attempts leave period 2.";
+  row.reading =
+      "Ratio R = x_{n-1}/x_n at the step where x_n is the low value of the period-2 "
+      "motion (= x_high/x_low; the paper does not say which phase), device 1, after "
+      "all but the last 64 steps, averaged over attempts. The sum in eq:coupl121 "
+      "includes j = i. All devices synchronise, so R is that of x' = f(x) + G x with "
+      "G = sum g^j ~ m (e - 1.5e-3): a smooth function of m. Beyond G* = "
+      "((2-a)^2 + 2a - 9)/(2a) = -0.2565 (m ~ 22) the synchronous 2-cycle is "
+      "transversally unstable and attempts leave period 2.";
   row.test = "PaperClaimsCollective.Coll1RatioMatchesSynchronousClosedForm";
   return row;
 }
@@ -151,8 +152,9 @@ PaperClaim Coll2Claim(const PaperClaimsOptions& options) {
   PaperClaim row;
   row.id = "coll2-ratio-vs-e";
   row.label = "fig:Coll2";
-  row.claim = "x_{n-1}/x_n depends on e of eq:couplingTermRandom at fixed m = 5, 10, 15, so the "
-              "local ratio estimates the global spatial configuration";
+  row.claim =
+      "x_{n-1}/x_n depends on e of eq:couplingTermRandom at fixed m = 5, 10, 15, so the "
+      "local ratio estimates the global spatial configuration";
   row.paper_value = "ratio determined by e";
   std::string text;
   bool all_ok = true;
@@ -180,8 +182,8 @@ PaperClaim Coll2Claim(const PaperClaimsOptions& options) {
     all_ok = all_ok && monotone;
     if (lo >= 0) {
       text += fmt::format(
-          "m={}: ratio strictly decreasing from {:.4f} to {:.4f} for e in [{:.3f}, {:.3f}]{}; ",
-          m, c.mean_ratio[static_cast<size_t>(lo)], c.mean_ratio[static_cast<size_t>(hi)],
+          "m={}: ratio strictly decreasing from {:.4f} to {:.4f} for e in [{:.3f}, {:.3f}]{}; ", m,
+          c.mean_ratio[static_cast<size_t>(lo)], c.mean_ratio[static_cast<size_t>(hi)],
           c.values[static_cast<size_t>(lo)], c.values[static_cast<size_t>(hi)],
           hi + 1 < static_cast<int>(c.values.size()) ? ", not beyond" : "");
       row.values[fmt::format("m{}_e_lo", m)] = c.values[static_cast<size_t>(lo)];
@@ -196,12 +198,13 @@ PaperClaim Coll2Claim(const PaperClaimsOptions& options) {
   }
   row.shoal_value = text;
   row.verdict = all_ok ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  row.reading = "The paper gives no e range: e in [-0.03, 0.01] in steps of 0.001, 100 attempts "
-                "each, same ratio definition as fig:Coll1. The mean ratio is a strictly "
-                "monotone function of e only on the synchronised branch: below it (G = sum g^j < "
-                "-0.2565) the synchronous 2-cycle is transversally unstable, and for e > ~0.003 "
-                "(m = 5) other period-2 cluster states are reached from some ICs, so the ratio "
-                "is no longer a function of e alone.";
+  row.reading =
+      "The paper gives no e range: e in [-0.03, 0.01] in steps of 0.001, 100 attempts "
+      "each, same ratio definition as fig:Coll1. The mean ratio is a strictly "
+      "monotone function of e only on the synchronised branch: below it (G = sum g^j < "
+      "-0.2565) the synchronous 2-cycle is transversally unstable, and for e > ~0.003 "
+      "(m = 5) other period-2 cluster states are reached from some ICs, so the ratio "
+      "is no longer a function of e alone.";
   row.test = "PaperClaimsCollective.Coll2RatioAtFixedMMatchesSynchronousClosedForm";
   return row;
 }
@@ -298,59 +301,70 @@ std::vector<PaperClaim> MirrorClaims(const PaperClaimsOptions& options) {
   PaperClaim a;
   a.id = "collmirror-without-mirror";
   a.label = "fig:CollMirror1";
-  a.claim = "m = 10, e = -0.01: period-two motion without electrical mirror, global "
-            "synchronisation within the first ten steps";
+  a.claim =
+      "m = 10, e = -0.01: period-two motion without electrical mirror, global "
+      "synchronisation within the first ten steps";
   a.paper_value = "period 2, sync <= ~10 steps";
   a.shoal_value = fmt::format(
       "period 2 in {}/{} attempts; synchronised in {}/{}; sync step median {:.0f} (max {:.0f}) "
       "at tolerance 1e-2, median {:.0f} (max {:.0f}) at 1e-6",
       off.period2, n, off.synced, n, off.median_coarse, off.max_coarse, off.median_fine,
       off.max_fine);
-  a.values = {{"period2_attempts", off.period2},   {"synced_attempts", off.synced},
+  a.values = {{"period2_attempts", off.period2},           {"synced_attempts", off.synced},
               {"sync_median_tol_1e-2", off.median_coarse}, {"sync_max_tol_1e-2", off.max_coarse},
               {"sync_median_tol_1e-6", off.median_fine},   {"sync_max_tol_1e-6", off.max_fine}};
   const bool a_ok = off.period2 == n && off.synced == n && off.median_coarse <= 12;
   a.verdict = a_ok ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  a.reading = "Synchronised = max_ij |x^i_n - x^j_n| <= tol from step n on (osc::AnalyzeSync), "
-              "3000 steps per attempt. 'Within ten steps' holds for the median at tol = 1e-2 "
-              "(about 5% of the 2-cycle amplitude); at tol = 1e-6 it takes about twice as long. "
-              "The paper states no tolerance.";
+  a.reading =
+      "Synchronised = max_ij |x^i_n - x^j_n| <= tol from step n on (osc::AnalyzeSync), "
+      "3000 steps per attempt. 'Within ten steps' holds for the median at tol = 1e-2 "
+      "(about 5% of the 2-cycle amplitude); at tol = 1e-6 it takes about twice as long. "
+      "The paper states no tolerance.";
   a.test = "PaperClaimsCollective.SyncStepsWithoutMirrorMatchIndependentSimulation";
 
   PaperClaim b;
   b.id = "collmirror-mirror-period-four";
   b.label = "fig:CollMirror2, eq:coupl12";
-  b.claim = "With the electrical mirror 2 sum g~^j x^j_{n-2} (m = 10, e = -0.01) the system shows "
-            "period-four motion";
+  b.claim =
+      "With the electrical mirror 2 sum g~^j x^j_{n-2} (m = 10, e = -0.01) the system shows "
+      "period-four motion";
   b.paper_value = "period 4";
-  b.shoal_value = fmt::format("period 4 in {}/{} attempts, period 8 in {}, period 2 in {}, "
-                              "other (no period <= 64) in {}",
-                              on.period4, n, on.period8, on.period2, on.other);
-  b.values = {{"period4_attempts", on.period4}, {"period8_attempts", on.period8},
-              {"period2_attempts", on.period2}, {"other_attempts", on.other}};
+  b.shoal_value = fmt::format(
+      "period 4 in {}/{} attempts, period 8 in {}, period 2 in {}, "
+      "other (no period <= 64) in {}",
+      on.period4, n, on.period8, on.period2, on.other);
+  b.values = {{"period4_attempts", on.period4},
+              {"period8_attempts", on.period8},
+              {"period2_attempts", on.period2},
+              {"other_attempts", on.other}};
   b.verdict = 2 * on.period4 > n ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  b.reading = "eq:coupl12 with gamma = 2, g~^j = g^j, mirror gain 2, mirror on from step 0; "
-              "common period of all devices over the last 256 of 3000 steps. Period 4 is the "
-              "majority outcome, not the only one.";
-  b.test = "PaperClaimsCollective.MirrorPeriodFourFractionMatchesIndependentSimulation, PaperClaimsCollective.MirrorSyncManifoldCycleHasPeriodFour";
+  b.reading =
+      "eq:coupl12 with gamma = 2, g~^j = g^j, mirror gain 2, mirror on from step 0; "
+      "common period of all devices over the last 256 of 3000 steps. Period 4 is the "
+      "majority outcome, not the only one.";
+  b.test =
+      "PaperClaimsCollective.MirrorPeriodFourFractionMatchesIndependentSimulation, "
+      "PaperClaimsCollective.MirrorSyncManifoldCycleHasPeriodFour";
 
   PaperClaim c;
   c.id = "collmirror-mirror-sync";
   c.label = "fig:CollMirror2";
-  c.claim = "With the electrical mirror a global synchronisation is observed within the first "
-            "80 steps";
+  c.claim =
+      "With the electrical mirror a global synchronisation is observed within the first "
+      "80 steps";
   c.paper_value = "sync <= ~80 steps";
   c.shoal_value = fmt::format(
       "synchronised (tol 1e-2) in {}/{} attempts within 3000 steps{}", on.synced, n,
       on.synced > 0 ? fmt::format(", median step {:.0f}", on.median_coarse) : std::string());
   c.values = {{"synced_attempts", on.synced}, {"sync_median_tol_1e-2", on.median_coarse}};
   c.verdict = on.synced == n && on.median_coarse <= 100 ? Verdict::kHolds : Verdict::kFails;
-  c.reading = "Same model and tolerance as the row without mirror. The mirror term is common to "
-              "all devices, so differences between devices evolve with prod_k f'(x_k) over the "
-              "cycle; on the synchronous period-4 cycle this transverse multiplier is close to "
-              "-1 (between about -0.7 and -1.3 depending on the drawn gains), so synchrony is "
-              "marginal: most attempts end in two clusters on the same period-4 cycle, shifted "
-              "by two steps, and the attempts that do synchronise take longer than 80 steps.";
+  c.reading =
+      "Same model and tolerance as the row without mirror. The mirror term is common to "
+      "all devices, so differences between devices evolve with prod_k f'(x_k) over the "
+      "cycle; on the synchronous period-4 cycle this transverse multiplier is close to "
+      "-1 (between about -0.7 and -1.3 depending on the drawn gains), so synchrony is "
+      "marginal: most attempts end in two clusters on the same period-4 cycle, shifted "
+      "by two steps, and the attempts that do synchronise take longer than 80 steps.";
   c.test = "PaperClaimsCollective.MirrorSyncFractionMatchesIndependentSimulation";
   return {a, b, c};
 }

@@ -1,11 +1,11 @@
 // Claims about the m = 2 coupled system of Sec. II-B (eq:coupl121 with one-way coupling to
 // the other device, eq:couplSecond, fig:eigenVCoupl, fig:BFe).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
-
-#include <fmt/format.h>
 
 #include "common/error.h"
 #include "oscillators/bifurcation.h"
@@ -42,21 +42,23 @@ PaperClaim SixteenStatesClaim() {
   PaperClaim c;
   c.id = "second-iterate-16-states";
   c.label = "eq:couplSecond";
-  c.claim = "The second iterate of the m = 2 system is a 4th-order system with 16 stationary "
-            "states";
+  c.claim =
+      "The second iterate of the m = 2 system is a 4th-order system with 16 stationary "
+      "states";
   c.paper_value = "16";
-  c.shoal_value = fmt::format(
-      "{} solutions of F(F(x)) = x at k2 = 0.1 ({} real), {} at k2 = 0 (all real)",
-      generic.size(), real, uncoupled.size());
+  c.shoal_value =
+      fmt::format("{} solutions of F(F(x)) = x at k2 = 0.1 ({} real), {} at k2 = 0 (all real)",
+                  generic.size(), real, uncoupled.size());
   c.values = {{"states_k2_0.1", static_cast<double>(generic.size())},
               {"real_states_k2_0.1", static_cast<double>(real)},
               {"states_k2_0", static_cast<double>(uncoupled.size())}};
   c.verdict = generic.size() == 16 && uncoupled.size() == 16 ? Verdict::kHoldsUnderReading
                                                              : Verdict::kFails;
-  c.reading = "Complex solutions counted (Bezout bound 4 x 4 = 16); they include the 4 fixed "
-              "points of F. The printed eq:couplSecond has a typo (y_n^{i+1} inside the nested "
-              "map); the consistent second iterate of F(x1,x2) = (f(x1)+k2 x2, f(x2)+k2 x1) is "
-              "used.";
+  c.reading =
+      "Complex solutions counted (Bezout bound 4 x 4 = 16); they include the 4 fixed "
+      "points of F. The printed eq:couplSecond has a typo (y_n^{i+1} inside the nested "
+      "map); the consistent second iterate of F(x1,x2) = (f(x1)+k2 x2, f(x2)+k2 x1) is "
+      "used.";
   c.test = "PaperClaimsCoupled.UncoupledSecondIterateHasTheSixteenProductStates";
   return c;
 }
@@ -124,7 +126,7 @@ PaperClaim ScenarioClaim(const PaperClaimsOptions& options) {
   int diverged = 0;
   double lowest_p2 = std::numeric_limits<double>::infinity();
   double highest_p2 = -std::numeric_limits<double>::infinity();
-  int p4_below = 0;  // attempts with period 4 at k2 < -0.21
+  int p4_below = 0;                            // attempts with period 4 at k2 < -0.21
   int aperiodic_above = 0, bounded_above = 0;  // k2 > 0.331
   for (int k = 0; k < spec.num_values; ++k) {
     const double v = r.values[static_cast<size_t>(k)];
@@ -163,8 +165,9 @@ PaperClaim ScenarioClaim(const PaperClaimsOptions& options) {
   PaperClaim c;
   c.id = "k2-bifurcation-scenarios";
   c.label = "fig:BFe4";
-  c.claim = "Period-doubling (k2 < 0) and Neimark-Sacker (k2 > 0) scenarios, alpha = 3.1, "
-            "initial conditions random in [0 ... 1]";
+  c.claim =
+      "Period-doubling (k2 < 0) and Neimark-Sacker (k2 > 0) scenarios, alpha = 3.1, "
+      "initial conditions random in [0 ... 1]";
   c.paper_value = "";
   c.shoal_value = fmt::format(
       "period 2 for k2 in [{:.2f}, {:.2f}] on a 0.01 grid; {} period-4 attempts below -0.21; "
@@ -172,21 +175,26 @@ PaperClaim ScenarioClaim(const PaperClaimsOptions& options) {
       "(invariant circle); {:.1f}% of ICs in [0,1]^2 diverge",
       lowest_p2, highest_p2, p4_below, aperiodic_above, bounded_above, ly.exponent,
       100.0 * frac_div);
-  c.values = {{"period2_lowest_k2", lowest_p2},   {"period2_highest_k2", highest_p2},
-              {"period4_attempts_below", p4_below}, {"aperiodic_attempts_above", aperiodic_above},
-              {"lyapunov_k2_0.34", ly.exponent},    {"diverged_fraction", frac_div},
+  c.values = {{"period2_lowest_k2", lowest_p2},
+              {"period2_highest_k2", highest_p2},
+              {"period4_attempts_below", p4_below},
+              {"aperiodic_attempts_above", aperiodic_above},
+              {"lyapunov_k2_0.34", ly.exponent},
+              {"diverged_fraction", frac_div},
               {"diverged_fraction_k2_0", static_cast<double>(diverged_k2_0) / r.attempts}};
   // Past a Neimark-Sacker point most orbits lie on an invariant circle (aperiodic, exponent
   // ~0); mode-locked windows give some periodic ones, hence "most", not "all".
   const bool scenario = p4_below > 0 && bounded_above > 0 && 2 * aperiodic_above > bounded_above &&
                         std::abs(ly.exponent) < 1e-3;
   c.verdict = scenario ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  c.reading = "m = 2 ring with k2 coupling. The scenarios are as stated, but initial conditions "
-              "in [0, 1] mostly diverge: the bounded set of the transformed map is x in "
-              "[-(a-1)/a, 1-(a-1)/a] = [-0.677, 0.323], so only ICs with both x_0^i < 0.323 stay "
-              "(about 10%). Diverged attempts are dropped from the diagram.";
-  c.test = "PaperClaimsCoupled.DivergedFractionMatchesBoundedSquare (diverged fraction); the "
-           "bifurcation points are backed by the two closed-form tests above";
+  c.reading =
+      "m = 2 ring with k2 coupling. The scenarios are as stated, but initial conditions "
+      "in [0, 1] mostly diverge: the bounded set of the transformed map is x in "
+      "[-(a-1)/a, 1-(a-1)/a] = [-0.677, 0.323], so only ICs with both x_0^i < 0.323 stay "
+      "(about 10%). Diverged attempts are dropped from the diagram.";
+  c.test =
+      "PaperClaimsCoupled.DivergedFractionMatchesBoundedSquare (diverged fraction); the "
+      "bifurcation points are backed by the two closed-form tests above";
   return c;
 }
 
@@ -232,22 +240,27 @@ PaperClaim MultistabilityClaim(const PaperClaimsOptions& options) {
   PaperClaim c;
   c.id = "k2-multistability";
   c.label = "fig:BFe3";
-  c.claim = "Multiple stable stationary states in the coupled system, m = 2, k2 = 0.05, initial "
-            "conditions random in [0 ... 0.1]; switching between them by varying x_0^i";
+  c.claim =
+      "Multiple stable stationary states in the coupled system, m = 2, k2 = 0.05, initial "
+      "conditions random in [0 ... 0.1]; switching between them by varying x_0^i";
   c.paper_value = "multiple";
   c.shoal_value = fmt::format(
       "{} stable real period-2 states of eq:couplSecond: (x1, x2) = ({:.5f}, {:.5f}) and its "
       "swap; random ICs reach device-0-high {} / device-0-low {} / other {} times",
       stable, s_hi, s_lo, high_phase, low_phase, other);
-  c.values = {{"stable_states", stable}, {"state_high", s_hi}, {"state_low", s_lo},
-              {"attempts_phase_high", high_phase}, {"attempts_phase_low", low_phase},
+  c.values = {{"stable_states", stable},
+              {"state_high", s_hi},
+              {"state_low", s_lo},
+              {"attempts_phase_high", high_phase},
+              {"attempts_phase_low", low_phase},
               {"attempts_other", other}};
   const bool multi = stable >= 2 && high_phase > 0 && low_phase > 0;
   c.verdict = multi ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  c.reading = "alpha = 3.1. The two stable stationary states of the second iterate are the two "
-              "phases of ONE anti-phase 2-cycle (device 1 high while device 2 low, or the "
-              "reverse); which one is reached depends on x_0. The in-phase 2-cycle is no longer "
-              "stable at k2 = 0.05: its transverse multiplier passes +1 at k2 = 0.0491.";
+  c.reading =
+      "alpha = 3.1. The two stable stationary states of the second iterate are the two "
+      "phases of ONE anti-phase 2-cycle (device 1 high while device 2 low, or the "
+      "reverse); which one is reached depends on x_0. The in-phase 2-cycle is no longer "
+      "stable at k2 = 0.05: its transverse multiplier passes +1 at k2 = 0.0491.";
   c.test = "PaperClaimsCoupled.MultistableStatesAreTheAntiPhaseCycle";
   return c;
 }

@@ -1,10 +1,10 @@
 // Claims about delayed feedback (Sec. II-C): eq:coupledSystemDF / eq:delayed3eqs, the
 // stationary-state formula, eq:delyedJacobian, fig:BFDelay, fig:BFDelayK2 and fig:EigDel.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
-
-#include <fmt/format.h>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -31,8 +31,8 @@ PaperClaim StationaryFormulaClaim() {
     const double x = states.size() > 1 ? states[1].x : 0.0;
     const double printed = (kAlpha - 1.0 + k3 + k4) / kAlpha;
     // Residual of the variant's own fixed-point equation at the printed formula.
-    const double res = std::abs(osc::EvalMap(osc::MapOf(form), kAlpha, printed) +
-                                (k3 + k4) * printed - printed);
+    const double res =
+        std::abs(osc::EvalMap(osc::MapOf(form), kAlpha, printed) + (k3 + k4) * printed - printed);
     values[fmt::format("{}_x", osc::ToString(form))] = x;
     values[fmt::format("{}_residual_of_printed", osc::ToString(form))] = res;
     text += fmt::format("{}: x_st = {:.6f} (printed formula's residual {:.2e}); ",
@@ -43,18 +43,20 @@ PaperClaim StationaryFormulaClaim() {
   PaperClaim c;
   c.id = "delayed-stationary-formula";
   c.label = "eq:delayed3eqs";
-  c.claim = "The non-periodical stationary states are x_st = y_st = z_st = "
-            "{0, (a - 1 + k3 + k4)/a}";
+  c.claim =
+      "The non-periodical stationary states are x_st = y_st = z_st = "
+      "{0, (a - 1 + k3 + k4)/a}";
   c.paper_value = fmt::format("(a-1+k3+k4)/a = {:.6f} at a = 3.1, k3 = 0.2, k4 = -0.1",
                               values["printed_formula"]);
   c.shoal_value = text;
   c.values = values;
   c.verdict = printed_ok_for_3eqs ? Verdict::kHolds : Verdict::kFails;
-  c.reading = "For eq:delayed3eqs (the system the paper analyses, with the Jacobian it prints) "
-              "x = x(2 - a x - a) + (k3 + k4) x gives x = (1 - a + k3 + k4)/a: the sign of "
-              "(a - 1) is wrong in the paper (for k3 = k4 = 0 it must reduce to the x_st1 = "
-              "-(a-1)/a stated earlier). The printed value is the stationary state only of "
-              "the logistic-form reading x' = a x (1 - x) + k3 y + k4 z.";
+  c.reading =
+      "For eq:delayed3eqs (the system the paper analyses, with the Jacobian it prints) "
+      "x = x(2 - a x - a) + (k3 + k4) x gives x = (1 - a + k3 + k4)/a: the sign of "
+      "(a - 1) is wrong in the paper (for k3 = k4 = 0 it must reduce to the x_st1 = "
+      "-(a-1)/a stated earlier). The printed value is the stationary state only of "
+      "the logistic-form reading x' = a x (1 - x) + k3 y + k4 z.";
   c.test = "PaperClaimsDelayed.StationaryStateSolvesDelayed3Eqs";
   return c;
 }
@@ -67,9 +69,8 @@ PaperClaim JacobianClaim() {
     const double a = rng.Uniform(2.5, 3.9), k3 = rng.Uniform(-1, 1), k4 = rng.Uniform(-1, 1);
     const Eigen::Vector3d v(rng.Uniform(-0.6, 0.3), rng.Uniform(-0.6, 0.3), rng.Uniform(-0.6, 0.3));
     auto map = [&](const Eigen::Vector3d& u) {
-      return Eigen::Vector3d(osc::EvalMap(osc::MapKind::kTransformed, a, u[0]) + k3 * u[1] +
-                                 k4 * u[2],
-                             u[0], u[1]);
+      return Eigen::Vector3d(
+          osc::EvalMap(osc::MapKind::kTransformed, a, u[0]) + k3 * u[1] + k4 * u[2], u[0], u[1]);
     };
     Eigen::Matrix3d fd;
     constexpr double h = 1e-6;
@@ -87,16 +88,18 @@ PaperClaim JacobianClaim() {
   c.label = "eq:delyedJacobian";
   c.claim = "The Jacobian of eq:delayed3eqs is [[2 - 2 x a - a, k3, k4], [1, 0, 0], [0, 1, 0]]";
   c.paper_value = "printed matrix";
-  c.shoal_value = fmt::format("max |finite-difference Jacobian - printed| = {:.1e} over 20 random "
-                              "(a, k3, k4, state)",
-                              worst);
+  c.shoal_value = fmt::format(
+      "max |finite-difference Jacobian - printed| = {:.1e} over 20 random "
+      "(a, k3, k4, state)",
+      worst);
   c.values = {{"max_error", worst}};
   // Central differences with h = 1e-6 on a quadratic map: truncation is zero (the map is
   // quadratic), rounding ~1e-16/1e-6 = 1e-10.
   c.verdict = worst < 1e-8 ? Verdict::kHolds : Verdict::kFails;
-  c.reading = "eq:delayed3eqs as printed (no stray alpha). Note that eq:coupledSystemDF, the "
-              "equation it rewrites, is printed with an extra factor alpha (alpha x (2 - alpha x "
-              "- alpha)); that form has the Jacobian entry alpha (2 - 2 alpha x - alpha) instead.";
+  c.reading =
+      "eq:delayed3eqs as printed (no stray alpha). Note that eq:coupledSystemDF, the "
+      "equation it rewrites, is printed with an extra factor alpha (alpha x (2 - alpha x "
+      "- alpha)); that form has the Jacobian entry alpha (2 - 2 alpha x - alpha) instead.";
   c.test = "PaperClaimsDelayed.JacobianEntriesMatchDerivativeOfTheMap";
   return c;
 }
@@ -145,15 +148,19 @@ PaperClaim BfDelayClaim(const PaperClaimsOptions& options, bool first_figure) {
   const double k3 = first_figure ? 0.45 : -0.45;
   const double k4 = first_figure ? 0.0 : -0.45;
   const BifurcationPoint pd1_0 = DelayedFirstBifurcation(DelayedForm::kDelayed3Eqs, 0, 0, 2.0, 3.5);
-  const BifurcationPoint pd2_0 = DelayedSecondBifurcation(DelayedForm::kDelayed3Eqs, 0, 0, 3.2, 3.8);
+  const BifurcationPoint pd2_0 =
+      DelayedSecondBifurcation(DelayedForm::kDelayed3Eqs, 0, 0, 3.2, 3.8);
   const BifurcationPoint pd1 = DelayedFirstBifurcation(DelayedForm::kDelayed3Eqs, k3, k4, 2.0, 3.5);
-  const BifurcationPoint pd2 = DelayedSecondBifurcation(DelayedForm::kDelayed3Eqs, k3, k4,
-                                                        pd1.parameter + 0.05, 3.8);
+  const BifurcationPoint pd2 =
+      DelayedSecondBifurcation(DelayedForm::kDelayed3Eqs, k3, k4, pd1.parameter + 0.05, 3.8);
   const DiagramOnsets on = Onsets(options, k3, k4);
   PaperClaim c;
-  c.values = {{"pd1_no_delay", pd1_0.parameter}, {"pd2_no_delay", pd2_0.parameter},
-              {"pd1", pd1.parameter},            {"pd2", pd2.parameter},
-              {"diagram_period2_onset", on.period2}, {"diagram_period4_onset", on.period4}};
+  c.values = {{"pd1_no_delay", pd1_0.parameter},
+              {"pd2_no_delay", pd2_0.parameter},
+              {"pd1", pd1.parameter},
+              {"pd2", pd2.parameter},
+              {"diagram_period2_onset", on.period2},
+              {"diagram_period4_onset", on.period4}};
   c.shoal_value = fmt::format(
       "first period doubling alpha = {:.6f} ({}) vs {:.6f} without delay; second alpha = "
       "{:.6f} ({}) vs {:.6f}; diagram (ICs in [0, 0.1], step 0.001): period 2 from {:.3f}, "
@@ -165,21 +172,24 @@ PaperClaim BfDelayClaim(const PaperClaimsOptions& options, bool first_figure) {
   if (first_figure) {
     c.id = "bfdelay-k3-0.45";
     c.label = "fig:BFDelay1";
-    c.claim = "The term 0.45 x_{n-1} - 0 x_{n-2} shifts the first period-doubling bifurcation "
-              "backwards with regard to alpha";
+    c.claim =
+        "The term 0.45 x_{n-1} - 0 x_{n-2} shifts the first period-doubling bifurcation "
+        "backwards with regard to alpha";
     c.paper_value = "first PD moves to lower alpha";
-    const bool ok = pd1.parameter < pd1_0.parameter - kShift &&
-                    pd1.type == BifurcationType::kPeriodDoubling;
+    const bool ok =
+        pd1.parameter < pd1_0.parameter - kShift && pd1.type == BifurcationType::kPeriodDoubling;
     c.verdict = ok ? Verdict::kHolds : Verdict::kFails;
-    c.reading = "eq:delayed3eqs (k3 = 0.45, k4 = 0); first period doubling = loss of stability "
-                "of x = 0, whose characteristic polynomial lambda^3 - (2-a) lambda^2 - k3 "
-                "lambda - k4 has the root -1 at a = 3 - k3 + k4.";
+    c.reading =
+        "eq:delayed3eqs (k3 = 0.45, k4 = 0); first period doubling = loss of stability "
+        "of x = 0, whose characteristic polynomial lambda^3 - (2-a) lambda^2 - k3 "
+        "lambda - k4 has the root -1 at a = 3 - k3 + k4.";
     c.test = "PaperClaimsDelayed.FirstPeriodDoublingMatchesCharacteristicPolynomial";
   } else {
     c.id = "bfdelay-k3-k4-minus-0.45";
     c.label = "fig:BFDelay2";
-    c.claim = "The term -0.45 x_{n-1} - 0.45 x_{n-2} shifts the first bifurcation forwards and "
-              "the second bifurcation backwards";
+    c.claim =
+        "The term -0.45 x_{n-1} - 0.45 x_{n-2} shifts the first bifurcation forwards and "
+        "the second bifurcation backwards";
     c.paper_value = "first PD to higher alpha, second to lower alpha";
     const bool first_forward = pd1.parameter > pd1_0.parameter + kShift;
     const bool second_backward = pd2.parameter < pd2_0.parameter - kShift;
@@ -189,8 +199,9 @@ PaperClaim BfDelayClaim(const PaperClaimsOptions& options, bool first_figure) {
         "first does NOT move: the root -1 of the characteristic polynomial sits at a = 3 - k3 + "
         "k4 = 3 exactly (the other roots, +-0.671i, stay inside the unit circle).",
         pd2_0.parameter, pd2.parameter);
-    c.test = "PaperClaimsDelayed.FirstPeriodDoublingMatchesCharacteristicPolynomial, "
-             "PaperClaimsDelayed.SecondPeriodDoublingSeparatesPeriodTwoFromFour";
+    c.test =
+        "PaperClaimsDelayed.FirstPeriodDoublingMatchesCharacteristicPolynomial, "
+        "PaperClaimsDelayed.SecondPeriodDoublingSeparatesPeriodTwoFromFour";
   }
   return c;
 }
@@ -201,8 +212,13 @@ struct KScan {
   std::vector<int> dominant_period;  // 0: no period (aperiodic), -1: diverged
 };
 
-KScan Scan(const PaperClaimsOptions& options, osc::SweepParameter which, double k3, double k4,
-           double from, double to, int num) {
+KScan Scan(const PaperClaimsOptions& options,
+           osc::SweepParameter which,
+           double k3,
+           double k4,
+           double from,
+           double to,
+           int num) {
   osc::BifurcationSpec spec;
   spec.base.alpha = kAlpha;
   spec.base.k3 = k3;
@@ -272,14 +288,17 @@ PaperClaim K3RangeClaim(const PaperClaimsOptions& options) {
       "points of (-0.1, -0.0333]",
       lower.parameter, upper.parameter, ToString(upper.type), ToString(lower.type), fp_lo, fp_hi,
       period2_in_claimed);
-  c.values = {{"k3_lower", lower.parameter}, {"k3_upper", upper.parameter},
-              {"diagram_stationary_lo", fp_lo}, {"diagram_stationary_hi", fp_hi},
+  c.values = {{"k3_lower", lower.parameter},
+              {"k3_upper", upper.parameter},
+              {"diagram_stationary_lo", fp_lo},
+              {"diagram_stationary_hi", fp_hi},
               {"period2_points_in_claimed_range", period2_in_claimed}};
   c.verdict = std::abs(upper.parameter - (-0.0333)) < 0.005 ? Verdict::kHolds : Verdict::kFails;
-  c.reading = "eq:delayed3eqs with k4 = 0 (the caption's 'k3 = 0' must mean k4 = 0); "
-              "'non-periodic' in the paper's sense = convergence to the non-periodic stationary "
-              "state x = 0 (the signal is compensated to zero, cf. fig:delayZ1). The range is "
-              "(-1, 3 - alpha) = (-1, -0.1): for k3 in (-0.1, -0.0333] the motion is period 2.";
+  c.reading =
+      "eq:delayed3eqs with k4 = 0 (the caption's 'k3 = 0' must mean k4 = 0); "
+      "'non-periodic' in the paper's sense = convergence to the non-periodic stationary "
+      "state x = 0 (the signal is compensated to zero, cf. fig:delayZ1). The range is "
+      "(-1, 3 - alpha) = (-1, -0.1): for k3 in (-0.1, -0.0333] the motion is period 2.";
   c.test = "PaperClaimsDelayed.K3StabilityRangeMatchesJuryConditions";
   return c;
 }
@@ -311,17 +330,19 @@ PaperClaim K4RangeClaim(const PaperClaimsOptions& options) {
   PaperClaim c;
   c.id = "k4-period-four-range";
   c.label = "fig:BFDelayK31";
-  c.claim = "Values of k4 in [0 ... 0.3] at k2 = 0.138 and alpha = 3.1 lead to period-four "
-            "behaviour (sensitive to initial conditions)";
+  c.claim =
+      "Values of k4 in [0 ... 0.3] at k2 = 0.138 and alpha = 3.1 lead to period-four "
+      "behaviour (sensitive to initial conditions)";
   c.paper_value = "period 4 for k4 in [0, 0.3]";
   c.shoal_value = text;
   c.values = values;
   c.verdict = period4_total > 0 ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  c.reading = "eq:delayed3eqs at alpha = 3.1, ICs in [0, 0.1], 20 attempts per point, read with "
-              "k3 = 0 (caption) or k3 = 0.138 (the text's 'k2 = 0.138'). For k4 >= 0 there is "
-              "no period 4 under either reading: x = 0 has the root -1 at k4 = alpha - 3 + k3 and "
-              "is stable beyond it (for k3 = 0: k4 in (0.1, 0.591)). Period 4 appears for "
-              "NEGATIVE k4 only, so the sign of the range looks wrong.";
+  c.reading =
+      "eq:delayed3eqs at alpha = 3.1, ICs in [0, 0.1], 20 attempts per point, read with "
+      "k3 = 0 (caption) or k3 = 0.138 (the text's 'k2 = 0.138'). For k4 >= 0 there is "
+      "no period 4 under either reading: x = 0 has the root -1 at k4 = alpha - 3 + k3 and "
+      "is stable beyond it (for k3 = 0: k4 in (0.1, 0.591)). Period 4 appears for "
+      "NEGATIVE k4 only, so the sign of the range looks wrong.";
   c.test = "PaperClaimsDelayed.K4FixedPointStableRangeMatchesJuryConditions";
   return c;
 }
@@ -341,15 +362,17 @@ PaperClaim EigDelClaim() {
   PaperClaim c;
   c.id = "eigdel-shift-directions";
   c.label = "fig:EigDel";
-  c.claim = "Both k3 x_{n-1} and k4 x_{n-2} influence the eigenvalues and can shift the first "
-            "period-doubling bifurcation forwards and backwards";
+  c.claim =
+      "Both k3 x_{n-1} and k4 x_{n-2} influence the eigenvalues and can shift the first "
+      "period-doubling bifurcation forwards and backwards";
   c.paper_value = "both directions";
   c.shoal_value = "first period doubling at alpha = " + text;
   c.values = values;
   c.verdict = ok ? Verdict::kHolds : Verdict::kFails;
-  c.reading = "eq:delayed3eqs; loss of stability of x = 0. Closed form a* = 3 - k3 + k4 as long "
-              "as the root -1 is the first to leave the unit circle: k3 > 0 or k4 < 0 move it "
-              "back, k3 < 0 or k4 > 0 forward.";
+  c.reading =
+      "eq:delayed3eqs; loss of stability of x = 0. Closed form a* = 3 - k3 + k4 as long "
+      "as the root -1 is the first to leave the unit circle: k3 > 0 or k4 < 0 move it "
+      "back, k3 < 0 or k4 > 0 forward.";
   c.test = "PaperClaimsDelayed.FirstPeriodDoublingMatchesCharacteristicPolynomial";
   return c;
 }
@@ -357,8 +380,12 @@ PaperClaim EigDelClaim() {
 }  // namespace
 
 std::vector<PaperClaim> DelayedClaims(const PaperClaimsOptions& options) {
-  return {StationaryFormulaClaim(), JacobianClaim(),        BfDelayClaim(options, true),
-          BfDelayClaim(options, false), K3RangeClaim(options), K4RangeClaim(options),
+  return {StationaryFormulaClaim(),
+          JacobianClaim(),
+          BfDelayClaim(options, true),
+          BfDelayClaim(options, false),
+          K3RangeClaim(options),
+          K4RangeClaim(options),
           EigDelClaim()};
 }
 

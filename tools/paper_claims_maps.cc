@@ -1,11 +1,11 @@
 // Claims about the single maps of Sec. II: the logistic map, its transformation
 // eq:transformedSystem, their stationary states and stability regions, and the period-2 values
 // at alpha = 3.1 (fig:TeorDesynch, and the hardware values of Sec. III).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
-
-#include <fmt/format.h>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -33,8 +33,8 @@ double StateRadius(MapKind kind, double alpha, bool zero_state) {
 }
 
 // Stability interval (lo, hi) of one stationary state: bisection outward from `inside`.
-std::pair<double, double> StabilityInterval(MapKind kind, bool zero_state, double inside,
-                                            double below, double above) {
+std::pair<double, double> StabilityInterval(
+    MapKind kind, bool zero_state, double inside, double below, double above) {
   auto radius = [&](double a, std::complex<double>* c) {
     const double r = StateRadius(kind, a, zero_state);
     if (c != nullptr) *c = r;
@@ -60,8 +60,10 @@ PaperClaim StationaryClaim(MapKind kind) {
     if (s.x != 0.0) x_other = s.x;
   }
   PaperClaim c;
-  c.values = {{"zero_stable_lo", zero.first},  {"zero_stable_hi", zero.second},
-              {"other_stable_lo", other.first}, {"other_stable_hi", other.second},
+  c.values = {{"zero_stable_lo", zero.first},
+              {"zero_stable_hi", zero.second},
+              {"other_stable_lo", other.first},
+              {"other_stable_hi", other.second},
               {"other_x_at_3.1", x_other}};
   auto close = [](std::pair<double, double> got, double lo, double hi) {
     return std::abs(got.first - lo) < 1e-9 && std::abs(got.second - hi) < 1e-9;
@@ -81,17 +83,18 @@ PaperClaim StationaryClaim(MapKind kind) {
         "x_st = {0, (alpha-1)/alpha}; x_st1 = 0 is stable for alpha in (-1..1), "
         "x_st2 = (alpha-1)/alpha for alpha in (1..3)";
     c.paper_value = "(-1, 1) and (1, 3)";
-    c.reading = "Plain logistic map x' = alpha x (1 - x); stability = |f'(x_st)| < 1, bounds by "
-                "bisection on the multiplier returned by osc::MapStationaryStates.";
+    c.reading =
+        "Plain logistic map x' = alpha x (1 - x); stability = |f'(x_st)| < 1, bounds by "
+        "bisection on the multiplier returned by osc::MapStationaryStates.";
     c.test = "PaperClaimsMaps.LogisticStabilityRegionsMatchMultiplierClosedForm";
   } else {
     c.id = "transformed-stationary-states";
     c.label = "eq:transformedSystem";
-    c.claim =
-        "x_st1 = -(alpha-1)/alpha is stable in alpha = (-1..1) and x_st2 = 0 in (1..3)";
+    c.claim = "x_st1 = -(alpha-1)/alpha is stable in alpha = (-1..1) and x_st2 = 0 in (1..3)";
     c.paper_value = "(-1, 1) and (1, 3)";
-    c.reading = "x' = x (2 - alpha x - alpha); multipliers f'(0) = 2 - alpha and "
-                "f'(-(alpha-1)/alpha) = alpha.";
+    c.reading =
+        "x' = x (2 - alpha x - alpha); multipliers f'(0) = 2 - alpha and "
+        "f'(-(alpha-1)/alpha) = alpha.";
     c.test = "PaperClaimsMaps.TransformedStabilityRegionsMatchMultiplierClosedForm";
   }
   return c;
@@ -107,7 +110,8 @@ PaperClaim ConjugacyClaim() {
       const double x = -c + (1.0 / 200.0) * i;  // y = x + c covers [0, 1]
       const double via_logistic = osc::LogisticToTransformed(
           alpha, osc::EvalMap(MapKind::kLogistic, alpha, osc::TransformedToLogistic(alpha, x)));
-      worst = std::max(worst, std::abs(via_logistic - osc::EvalMap(MapKind::kTransformed, alpha, x)));
+      worst =
+          std::max(worst, std::abs(via_logistic - osc::EvalMap(MapKind::kTransformed, alpha, x)));
     }
   }
   PaperClaim c;
@@ -117,13 +121,14 @@ PaperClaim ConjugacyClaim() {
       "Inserting y_n = x_n + (alpha-1)/alpha into the logistic map gives "
       "x_{n+1} = x_n (2 - alpha x_n - alpha)";
   c.paper_value = "exact identity";
-  c.shoal_value = fmt::format("max one-step conjugacy error {:.2e} over 6 alphas x 201 points",
-                              worst);
+  c.shoal_value =
+      fmt::format("max one-step conjugacy error {:.2e} over 6 alphas x 201 points", worst);
   c.values = {{"max_error", worst}};
   // 1e-14: a few ulps of O(1) values after three roundings.
   c.verdict = worst < 1e-14 ? Verdict::kHolds : Verdict::kFails;
-  c.reading = "The logistic variable is y = x + (alpha-1)/alpha (the paper's wording 'y_n = x_n "
-              "+ ...' with y the logistic and x the new variable).";
+  c.reading =
+      "The logistic variable is y = x + (alpha-1)/alpha (the paper's wording 'y_n = x_n "
+      "+ ...' with y the logistic and x the new variable).";
   c.test = "PaperClaimsMaps.ConjugacyErrorIsRounding";
   return c;
 }
@@ -155,15 +160,17 @@ PaperClaim PeriodTwoClaim() {
   c.shoal_value = fmt::format(
       "transformed map: {:.7f}, {:.7f} (multiplier {:.4f}); iterated from x0 = 0.1: {:.7f}, "
       "{:.7f}; logistic map: {:.5f}, {:.5f}",
-      orbit[0].high, orbit[0].low, orbit[0].multiplier, hi, lo, logistic[0].high,
-      logistic[0].low);
-  c.values = {{"high", orbit[0].high},        {"low", orbit[0].low},
-              {"multiplier", orbit[0].multiplier}, {"iterated_high", hi},
+      orbit[0].high, orbit[0].low, orbit[0].multiplier, hi, lo, logistic[0].high, logistic[0].low);
+  c.values = {{"high", orbit[0].high},
+              {"low", orbit[0].low},
+              {"multiplier", orbit[0].multiplier},
+              {"iterated_high", hi},
               {"iterated_low", lo}};
   c.verdict = truncated_match ? Verdict::kHoldsUnderReading : Verdict::kFails;
-  c.reading = "The transformed map eq:transformedSystem (not the logistic map, whose 2-cycle is "
-              "0.76457/0.55801). The paper's digits are the exact values TRUNCATED to 5 "
-              "decimals: 0.0871472 rounds to 0.08715, the paper prints 0.08714.";
+  c.reading =
+      "The transformed map eq:transformedSystem (not the logistic map, whose 2-cycle is "
+      "0.76457/0.55801). The paper's digits are the exact values TRUNCATED to 5 "
+      "decimals: 0.0871472 rounds to 0.08715, the paper prints 0.08714.";
   c.test = "PaperClaimsMaps.PeriodTwoValuesMatchQuadraticClosedForm";
   return c;
 }
@@ -194,21 +201,25 @@ PaperClaim TeorDesynchClaim() {
   PaperClaim c;
   c.id = "teor-desynch-extremes";
   c.label = "fig:TeorDesynch";
-  c.claim = "The maximum and minimum of the received sum g^1 x^1 + g^2 x^2 (g^1 = g^2 = 0.1, "
-            "alpha = 3.1, k2 = 0) are generated by x_n (g^1 + g^2) and x_n (g^1 - g^2)";
+  c.claim =
+      "The maximum and minimum of the received sum g^1 x^1 + g^2 x^2 (g^1 = g^2 = 0.1, "
+      "alpha = 3.1, k2 = 0) are generated by x_n (g^1 + g^2) and x_n (g^1 - g^2)";
   c.paper_value = "x_n (g1+g2), x_n (g1-g2)";
   c.shoal_value = fmt::format(
       "in phase: {:.6f} .. {:.6f} (= 0.2 x_high, 0.2 x_low); anti-phase: {:.6f} (constant, "
       "= 0.1 (x_high + x_low), not x_n (g1 - g2) = 0)",
       in_min, in_max, anti_max);
-  c.values = {{"in_phase_max", in_max}, {"in_phase_min", in_min}, {"anti_phase", anti_max},
+  c.values = {{"in_phase_max", in_max},
+              {"in_phase_min", in_min},
+              {"anti_phase", anti_max},
               {"anti_phase_spread", anti_max - anti_min}};
   c.verdict = Verdict::kAmbiguous;
-  c.reading = "Both extremes come from the in-phase state, (g1+g2) x_high and (g1+g2) x_low; "
-              "the anti-phase sum is g1 x_high + g2 x_low, which equals 'x_n (g1 - g2)' only if "
-              "the 2-cycle were symmetric (x_low = -x_high). It is not (0.0871 vs -0.1194), so "
-              "the statement holds only as an approximation, and with g1 = g2 literally "
-              "x_n (g1 - g2) = 0.";
+  c.reading =
+      "Both extremes come from the in-phase state, (g1+g2) x_high and (g1+g2) x_low; "
+      "the anti-phase sum is g1 x_high + g2 x_low, which equals 'x_n (g1 - g2)' only if "
+      "the 2-cycle were symmetric (x_low = -x_high). It is not (0.0871 vs -0.1194), so "
+      "the statement holds only as an approximation, and with g1 = g2 literally "
+      "x_n (g1 - g2) = 0.";
   c.test = "PaperClaimsMaps.TeorDesynchSumsMatchPeriodTwoValues";
   return c;
 }

@@ -1,10 +1,10 @@
 #include "tools/paper_network_options.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "common/error.h"
 
@@ -27,8 +27,8 @@ auto ParseNamed(const char* option, const std::string& value, const char* allowe
 void RequireAll(const char* name, const std::vector<double>& values) {
   for (size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i])) {
-      throw InputError(fmt::format("--{} value {} = {}; must be a finite number", name, i + 1,
-                                   values[i]));
+      throw InputError(
+          fmt::format("--{} value {} = {}; must be a finite number", name, i + 1, values[i]));
     }
   }
 }
@@ -103,8 +103,8 @@ Eigen::MatrixXd ReadGainMatrix(const std::string& path, int m) {
     size_t pos = 0;
     while (pos <= line.size()) {
       const size_t comma = line.find(',', pos);
-      const std::string cell = line.substr(pos, comma == std::string::npos ? std::string::npos
-                                                                           : comma - pos);
+      const std::string cell =
+          line.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
       const int column = static_cast<int>(pos) + 1;
       double v = 0.0;
       size_t used = 0;
@@ -156,21 +156,21 @@ osc::NetworkSpec BuildNetworkSpec(const NetworkArgs& a) {
   // Per-dipole gains: explicit or random, never both; only with per-dipole coupling.
   RequireAll("gains", a.gains);
   if (!a.gains.empty() && !per_dipole) {
-    throw InputError(fmt::format("--gains given with --coupling = {}; must be per-dipole",
-                                 a.coupling));
+    throw InputError(
+        fmt::format("--gains given with --coupling = {}; must be per-dipole", a.coupling));
   }
   if (a.random_gains && !per_dipole) {
-    throw InputError(fmt::format("--random-gains given with --coupling = {}; must be per-dipole",
-                                 a.coupling));
+    throw InputError(
+        fmt::format("--random-gains given with --coupling = {}; must be per-dipole", a.coupling));
   }
   if (per_dipole) {
     if (a.random_gains && !a.gains.empty()) {
       throw InputError("--gains and --random-gains are exclusive; give one of them");
     }
     if (!a.random_gains && a.gains.size() != static_cast<size_t>(a.m)) {
-      throw InputError(fmt::format(
-          "--gains has {} values; must have --m = {} values (or use --random-gains)",
-          a.gains.size(), a.m));
+      throw InputError(
+          fmt::format("--gains has {} values; must have --m = {} values (or use --random-gains)",
+                      a.gains.size(), a.m));
     }
   }
   RequireFinite("gain-e", a.gain_e);
@@ -184,8 +184,8 @@ osc::NetworkSpec BuildNetworkSpec(const NetworkArgs& a) {
   s.gain_spread = a.gain_spread;
   s.gain_seed = a.gain_seed;
   if (a.exclude_self && !per_dipole) {
-    throw InputError(fmt::format("--exclude-self given with --coupling = {}; must be per-dipole",
-                                 a.coupling));
+    throw InputError(
+        fmt::format("--exclude-self given with --coupling = {}; must be per-dipole", a.coupling));
   }
   s.include_self = !a.exclude_self;
 
@@ -194,8 +194,8 @@ osc::NetworkSpec BuildNetworkSpec(const NetworkArgs& a) {
     throw InputError("--gain-matrix is required with --coupling = matrix");
   }
   if (!matrix && !a.gain_matrix.empty()) {
-    throw InputError(fmt::format("--gain-matrix given with --coupling = {}; must be matrix",
-                                 a.coupling));
+    throw InputError(
+        fmt::format("--gain-matrix given with --coupling = {}; must be matrix", a.coupling));
   }
   if (matrix) s.gain_matrix = ReadGainMatrix(a.gain_matrix, a.m);
 
@@ -242,8 +242,8 @@ osc::NetworkSpec BuildNetworkSpec(const NetworkArgs& a) {
   s.mirror.off_step = a.mirror_off;
   s.mirror.gains = a.mirror_gains;
 
-  s.update = ParseNamed("update", a.update, "sync, async-sequential, async-random",
-                        osc::ParseUpdateKind);
+  s.update =
+      ParseNamed("update", a.update, "sync, async-sequential, async-random", osc::ParseUpdateKind);
   s.update_seed = a.update_seed;
 
   // Backstop: the library's own validation (names the spec field).

@@ -6,11 +6,10 @@
 /// Every option is validated with its own name: a bad value throws shoal::InputError
 /// "--<option> = <value>; must be <allowed range>" (exit code 2).
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "oscillators/network.h"
 
@@ -18,23 +17,23 @@ namespace shoal::tools {
 
 /// Raw option values as parsed by CLI11 (validated by BuildNetworkSpec).
 struct NetworkArgs {
-  std::string map = "transformed";   ///< transformed | logistic | stray-alpha
+  std::string map = "transformed";  ///< transformed | logistic | stray-alpha
   double alpha = 3.1;
-  int m = 1;                         ///< number of devices
-  std::string coupling = "none";     ///< none | per-dipole | matrix | neighbour
-  std::vector<double> gains;         ///< per-dipole g^j (m values)
-  bool random_gains = false;         ///< g^j = e - U[0, spread)
+  int m = 1;                      ///< number of devices
+  std::string coupling = "none";  ///< none | per-dipole | matrix | neighbour
+  std::vector<double> gains;      ///< per-dipole g^j (m values)
+  bool random_gains = false;      ///< g^j = e - U[0, spread)
   double gain_e = -0.01;
   double gain_spread = 3e-3;
   uint64_t gain_seed = 0;
-  bool exclude_self = false;         ///< drop the j = i term of the per-dipole sum
-  std::string gain_matrix;           ///< CSV file with m rows of m gains G(i, j)
-  double k2 = 0.0;                   ///< neighbour coupling
-  std::string boundary = "ring";     ///< ring | open
+  bool exclude_self = false;      ///< drop the j = i term of the per-dipole sum
+  std::string gain_matrix;        ///< CSV file with m rows of m gains G(i, j)
+  double k2 = 0.0;                ///< neighbour coupling
+  std::string boundary = "ring";  ///< ring | open
   double k3 = 0.0;
   double k4 = 0.0;
   bool mirror = false;
-  int mirror_delay = 1;              ///< gamma [steps]
+  int mirror_delay = 1;  ///< gamma [steps]
   double mirror_gain = 1.0;
   int64_t mirror_on = 0;
   int64_t mirror_off = -1;

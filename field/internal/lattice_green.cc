@@ -11,9 +11,8 @@ namespace shoal::field::internal {
 namespace {
 
 // 10-point Gauss-Legendre nodes and weights on [-1, 1].
-constexpr std::array<double, 5> kNode = {0.1488743389816312, 0.4333953941292472,
-                                         0.6794095682990244, 0.8650633666889845,
-                                         0.9739065285171717};
+constexpr std::array<double, 5> kNode = {0.1488743389816312, 0.4333953941292472, 0.6794095682990244,
+                                         0.8650633666889845, 0.9739065285171717};
 constexpr std::array<double, 5> kWeight = {0.2955242247147529, 0.2692667143744893,
                                            0.2190863625159820, 0.1494513491505806,
                                            0.0666713443086881};

@@ -67,7 +67,8 @@ TEST(BadGeometry, PocketWithoutElectrodesIsDroppedAndTheRestSolves) {
   const Grid& g = solver.model().grid;
   EXPECT_EQ(solver.map().cell_state[g.CellIndex(27, 8, 6)], CellState::kSealedPocket);
   EXPECT_EQ(solver.map().system.active[g.CellIndex(27, 8, 6)], 0);
-  const TransferResult t = solver.SolveTransfer({kGood}, {Pair("R", {0.1, 0.1, 0.06}, {0.15, 0.1, 0.06})});
+  const TransferResult t =
+      solver.SolveTransfer({kGood}, {Pair("R", {0.1, 0.1, 0.06}, {0.15, 0.1, 0.06})});
   EXPECT_TRUE(t.R.allFinite());
 }
 

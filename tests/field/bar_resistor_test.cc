@@ -65,8 +65,8 @@ TEST(BarResistor, ConductingSlabAtAnOffGridPositionAddsItsExactSeriesResistance)
   // the face dual boxes tile the bar, so the harmonic (interface-normal) average is exact.
   const double h = 0.01, sigma = 0.05, sigma1 = 1.3, x0 = 0.0737, x1 = 0.1512;
   FieldSolver solver(testing::TankSpec({0.2, 0.04, 0.03}, h, sigma));
-  solver.Update({testing::Box("slab", {0.5 * (x0 + x1), 0.02, 0.015},
-                              {0.5 * (x1 - x0), 0.1, 0.1}, sigma1)});
+  solver.Update(
+      {testing::Box("slab", {0.5 * (x0 + x1), 0.02, 0.015}, {0.5 * (x1 - x0), 0.1, 0.1}, sigma1)});
   const Eigen::VectorXd phi = BarPotential(solver);
   const double area = 0.04 * 0.03;
   // Exact: integral of dx / sigma(x) from the centre of cell 0 to the centre of cell i.

@@ -1,8 +1,9 @@
 #include "field/cholmod_solver.h"
 
-#include <Eigen/Dense>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -28,9 +29,12 @@ FaceSystem RandomSystem(int nx, int ny, int nz, uint64_t seed, double inactive_f
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        if (i > 0 && act(i, j, k) && act(i - 1, j, k)) s.gx[s.XFace(i, j, k)] = 0.5 + 1.5 * rng.Uniform();
-        if (j > 0 && act(i, j, k) && act(i, j - 1, k)) s.gy[s.YFace(i, j, k)] = 0.5 + 1.5 * rng.Uniform();
-        if (k > 0 && act(i, j, k) && act(i, j, k - 1)) s.gz[s.ZFace(i, j, k)] = 0.5 + 1.5 * rng.Uniform();
+        if (i > 0 && act(i, j, k) && act(i - 1, j, k))
+          s.gx[s.XFace(i, j, k)] = 0.5 + 1.5 * rng.Uniform();
+        if (j > 0 && act(i, j, k) && act(i, j - 1, k))
+          s.gy[s.YFace(i, j, k)] = 0.5 + 1.5 * rng.Uniform();
+        if (k > 0 && act(i, j, k) && act(i, j, k - 1))
+          s.gz[s.ZFace(i, j, k)] = 0.5 + 1.5 * rng.Uniform();
       }
   s.ground_cell = 0;
   s.ground_conductance = 1.0;

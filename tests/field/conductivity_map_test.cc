@@ -1,10 +1,10 @@
 #include "field/conductivity_map.h"
 
+#include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "tests/field/internal/field_test_util.h"
 
@@ -105,8 +105,8 @@ TEST(RasteriseConductivity, ConductorAboveTheContrastCapIsCappedAndCounted) {
   const Grid g = Cube(0.1, 0.01);
   RasterOptions options;
   options.max_conductivity_contrast = 1e3;
-  const ConductivityMap map = RasteriseConductivity(
-      g, kSigma, {Sphere("metal", {0.05, 0.05, 0.05}, 0.03, 1e6)}, options);
+  const ConductivityMap map =
+      RasteriseConductivity(g, kSigma, {Sphere("metal", {0.05, 0.05, 0.05}, 0.03, 1e6)}, options);
   EXPECT_EQ(map.clamped_shapes, 1);
   EXPECT_NEAR(map.cell_sigma[g.CellIndex(5, 5, 5)], 1e3 * kSigma, 1e-9);
 }

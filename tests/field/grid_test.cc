@@ -9,7 +9,8 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(MakeTankGrid, CountsCellsAndPlacesCentres) {
-  const Grid g = MakeTankGrid(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0.3, 0.2, 0.1), 0.05, false);
+  const Grid g =
+      MakeTankGrid(Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0.3, 0.2, 0.1), 0.05, false);
   EXPECT_EQ(g.nx, 6);
   EXPECT_EQ(g.ny, 4);
   EXPECT_EQ(g.nz, 2);

@@ -1,9 +1,9 @@
 #include "field/internal/lattice_green.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 namespace shoal::field::internal {
 namespace {
@@ -24,9 +24,9 @@ TEST(LatticeGreen3, SatisfiesTheLatticeEquationAtTheOrigin) {
 
 TEST(LatticeGreen3, SatisfiesTheLatticeEquationAwayFromTheOrigin) {
   // At (1,1,0): 6 G(110) - [2 G(010) + 2 G(210) + 2 G(111)] = 0 (neighbours by symmetry).
-  const double lhs = 6 * LatticeGreen3(1, 1, 0) -
-                     (2 * LatticeGreen3(0, 1, 0) + 2 * LatticeGreen3(2, 1, 0) +
-                      2 * LatticeGreen3(1, 1, 1));
+  const double lhs =
+      6 * LatticeGreen3(1, 1, 0) -
+      (2 * LatticeGreen3(0, 1, 0) + 2 * LatticeGreen3(2, 1, 0) + 2 * LatticeGreen3(1, 1, 1));
   EXPECT_NEAR(lhs, 0.0, 12 * kQuadratureTol);
 }
 

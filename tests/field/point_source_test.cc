@@ -3,11 +3,11 @@
 // function (tests/field/internal/neumann_box_green.h). The source is one cell; the sink is
 // spread evenly over all cells (the uniform sink of the reference).
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
@@ -24,7 +24,8 @@ constexpr double kCurrent = 1.0;  // [A]
 class PointSource : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    solver_ = new FieldSolver(testing::TankSpec(Eigen::Vector3d::Constant(kCells * kH), kH, kSigma));
+    solver_ =
+        new FieldSolver(testing::TankSpec(Eigen::Vector3d::Constant(kCells * kH), kH, kSigma));
     solver_->Update({});
     const Grid& g = solver_->model().grid;
     Eigen::MatrixXd q = Eigen::MatrixXd::Constant(g.num_cells(), 1, -kCurrent / g.num_cells());
@@ -37,11 +38,16 @@ class PointSource : public ::testing::Test {
   }
   static constexpr int kSource = 20;  // source cell index on each axis (near the centre)
 
-  static Eigen::Vector3d Centre(int i, int j, int k) { return solver_->model().grid.CellCentre_W(i, j, k); }
-  static double Phi(int i, int j, int k) { return (*phi_)[solver_->model().grid.CellIndex(i, j, k)]; }
+  static Eigen::Vector3d Centre(int i, int j, int k) {
+    return solver_->model().grid.CellCentre_W(i, j, k);
+  }
+  static double Phi(int i, int j, int k) {
+    return (*phi_)[solver_->model().grid.CellIndex(i, j, k)];
+  }
   static double Exact(const Eigen::Vector3d& p) {
     return testing::NeumannBoxGreen(Eigen::Vector3d::Constant(kCells * kH), kSigma, p,
-                                    Centre(kSource, kSource, kSource)) * kCurrent;
+                                    Centre(kSource, kSource, kSource)) *
+           kCurrent;
   }
   // Error of the potential at d cells along `dir`, relative to the point-source potential
   // I / (4 pi sigma r) there. The additive constant is fixed at a reference cell at offset
@@ -59,7 +65,8 @@ class PointSource : public ::testing::Test {
   // (h/r)^2 (5 (x^4 + y^4 + z^4) / r^4 - 3) / 8.
   static double LatticeTerm(int d, const int dir[3]) {
     const double n2 = dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2];
-    const double quartic = (std::pow(dir[0], 4) + std::pow(dir[1], 4) + std::pow(dir[2], 4)) / (n2 * n2);
+    const double quartic =
+        (std::pow(dir[0], 4) + std::pow(dir[1], 4) + std::pow(dir[2], 4)) / (n2 * n2);
     return (5 * quartic - 3) / (8 * d * d * n2);
   }
   static FieldSolver* solver_;
@@ -71,8 +78,7 @@ Eigen::VectorXd* PointSource::phi_ = nullptr;
 constexpr int kAxis[3] = {1, 0, 0}, kFace[3] = {1, 1, 0}, kBody[3] = {1, 1, 1};
 
 TEST_F(PointSource, ErrorTableAgainstDistance) {
-  std::printf("%6s %11s %11s %11s %11s\n", "cells", "axis", "(lattice)", "face diag",
-              "body diag");
+  std::printf("%6s %11s %11s %11s %11s\n", "cells", "axis", "(lattice)", "face diag", "body diag");
   for (int d = 1; d <= 12; ++d) {
     std::printf("%6d %11.3e %11.3e %11.3e %11.3e\n", d, Error(d, kAxis), LatticeTerm(d, kAxis),
                 Error(d, kFace), Error(d, kBody));

@@ -1,10 +1,10 @@
 // Reciprocity (R_ij = R_ji), ground independence and thread-count determinism of the
 // transfer matrix, with obstacles of every kind in the tank.
 
-#include <Eigen/Geometry>
+#include <gtest/gtest.h>
 #include <omp.h>
 
-#include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
@@ -17,9 +17,9 @@ using testing::Pair;
 std::vector<Shape> Obstacles() {
   std::vector<Shape> s;
   s.push_back(testing::Sphere("rock", {0.12, 0.07, 0.05}, 0.025, 0.0));
-  s.push_back(testing::Box("hull", {0.2, 0.1, 0.06}, {0.03, 0.015, 0.02}, 50.0,
-                           Eigen::AngleAxisd(0.6, Eigen::Vector3d(0.2, 0.5, 1).normalized())
-                               .toRotationMatrix()));
+  s.push_back(testing::Box(
+      "hull", {0.2, 0.1, 0.06}, {0.03, 0.015, 0.02}, 50.0,
+      Eigen::AngleAxisd(0.6, Eigen::Vector3d(0.2, 0.5, 1).normalized()).toRotationMatrix()));
   Shape capsule = testing::Sphere("auv", {0.08, 0.12, 0.07}, 0.012, 0.01);
   capsule.kind = ShapeKind::kCapsule;
   capsule.half_length = 0.03;

@@ -1,8 +1,9 @@
 #include "field/shape.h"
 
-#include <Eigen/Geometry>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 
 namespace shoal::field {
 namespace {
@@ -57,8 +58,8 @@ TEST(SignedDistance, CylinderHasFlatCapsAndSharpRims) {
 }
 
 TEST(BoundingBox, ContainsSurfacePointsOfEveryKind) {
-  for (ShapeKind kind : {ShapeKind::kSphere, ShapeKind::kBox, ShapeKind::kCapsule,
-                         ShapeKind::kCylinder}) {
+  for (ShapeKind kind :
+       {ShapeKind::kSphere, ShapeKind::kBox, ShapeKind::kCapsule, ShapeKind::kCylinder}) {
     const Shape s = Rotated(kind);
     auto [lo, hi] = BoundingBox_W(s);
     // Walk rays from the centre to the surface (SDF = 0) and check they stay inside.

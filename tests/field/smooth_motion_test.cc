@@ -9,10 +9,10 @@
 // Assertion: max|D2| <= kSmoothness * mean|D1| (measured: 0.19 in 3D, 0.42 in 2D), and a
 // staircase map must fail it by a wide margin (measured: 2.8 in 3D, 6.0 in 2D).
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "field/cholmod_solver.h"
 #include "field/field_solver.h"

@@ -11,11 +11,11 @@
 // is odd up to the constant the ground tie adds; it is read as (p(x) - p(x'))/2 with x' the
 // mirror point, which removes that constant.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
@@ -25,12 +25,12 @@ namespace shoal::field {
 namespace {
 
 constexpr double kH = 0.01;
-constexpr double kA = 6 * kH;             // sphere radius, 6 cells
-constexpr double kSigma0 = 0.05;          // water [S/m]
-constexpr double kXc = 0.32;              // centre x; y = z = 0
-constexpr double kBarCurrent = 1.0;       // [A] through the quarter tank
-constexpr double kSourceCurrent = 0.25;   // [A] in the quarter = 1 A in full space
-constexpr double kB = 2 * kA;             // source / sink distance from the centre
+constexpr double kA = 6 * kH;            // sphere radius, 6 cells
+constexpr double kSigma0 = 0.05;         // water [S/m]
+constexpr double kXc = 0.32;             // centre x; y = z = 0
+constexpr double kBarCurrent = 1.0;      // [A] through the quarter tank
+constexpr double kSourceCurrent = 0.25;  // [A] in the quarter = 1 A in full space
+constexpr double kB = 2 * kA;            // source / sink distance from the centre
 const Eigen::Vector3d kTank(0.64, 0.32, 0.32);
 
 double Legendre(int n, double x) { return std::legendre(n, x); }
@@ -38,14 +38,16 @@ double Legendre(int n, double x) { return std::legendre(n, x); }
 // Perturbation of a unit point source at distance b on direction u_s, at point p (r > a):
 // sum_n n (s0 - s1) / (n s1 + (n + 1) s0) a^{2n+1} / (b^{n+1} r^{n+1}) P_n(cos gamma) / (4 pi s0).
 // Terms n >= n_min only.
-double SourcePerturbation(double sigma1, const Eigen::Vector3d& source, const Eigen::Vector3d& p,
+double SourcePerturbation(double sigma1,
+                          const Eigen::Vector3d& source,
+                          const Eigen::Vector3d& p,
                           int n_min) {
   const double r = p.norm(), b = source.norm();
   const double c = p.dot(source) / (r * b);
   double sum = 0;
   for (int n = n_min; n <= 60; ++n) {
-    sum += n * (kSigma0 - sigma1) / (n * sigma1 + (n + 1) * kSigma0) *
-           std::pow(kA, 2 * n + 1) / std::pow(b * r, n + 1) * Legendre(n, c);
+    sum += n * (kSigma0 - sigma1) / (n * sigma1 + (n + 1) * kSigma0) * std::pow(kA, 2 * n + 1) /
+           std::pow(b * r, n + 1) * Legendre(n, c);
   }
   return sum / (4 * std::numbers::pi * kSigma0);
 }
@@ -59,10 +61,10 @@ struct Sample {
   Eigen::Vector3d p_C() const { return p_W() - Eigen::Vector3d(kXc, 0, 0); }  // from centre
 };
 
-const std::vector<Sample> kUniformSamples = {{1.25, 0}, {1.5, 0}, {2, 0}, {3, 0},
+const std::vector<Sample> kUniformSamples = {{1.25, 0},  {1.5, 0},  {2, 0},  {3, 0},
                                              {1.25, 45}, {1.5, 45}, {2, 45}, {1.5, 70}};
-const std::vector<Sample> kSourceSamples = {{1.25, 30}, {1.5, 45}, {1.5, 60}, {2.5, 60},
-                                            {1.25, 80}, {3, 30}};
+const std::vector<Sample> kSourceSamples = {{1.25, 30}, {1.5, 45},  {1.5, 60},
+                                            {2.5, 60},  {1.25, 80}, {3, 30}};
 
 // Walls. The free-space closed forms are corrected for the tank's walls where that is
 // not negligible, with the quarter box's Neumann Green's function G_q (a source on the edge
@@ -80,7 +82,8 @@ double BoxDipole(const Eigen::Vector3d& p_W) {
   constexpr double kStep = 1e-4;  // [m] central difference of the smooth G in x'
   const Eigen::Vector3d c(kXc, 0, 0), dx(kStep, 0, 0);
   const double dg = (testing::NeumannBoxGreen(kTank, kSigma0, p_W, c + dx) -
-                     testing::NeumannBoxGreen(kTank, kSigma0, p_W, c - dx)) / (2 * kStep);
+                     testing::NeumannBoxGreen(kTank, kSigma0, p_W, c - dx)) /
+                    (2 * kStep);
   return kSigma0 * dg / 4;
 }
 
@@ -120,8 +123,10 @@ class Spheres : public ::testing::Test {
         q(g.CellIndex(0, j, k), 0) = kBarCurrent / (g.ny * g.nz);
         q(g.CellIndex(g.nx - 1, j, k), 0) = -kBarCurrent / (g.ny * g.nz);
       }
-    for (auto [c, w] : solver_->Stencil(testing::At("src", {kXc + kB, 0, 0})).terms) q(c, 1) += kSourceCurrent * w;
-    for (auto [c, w] : solver_->Stencil(testing::At("snk", {kXc - kB, 0, 0})).terms) q(c, 1) -= kSourceCurrent * w;
+    for (auto [c, w] : solver_->Stencil(testing::At("src", {kXc + kB, 0, 0})).terms)
+      q(c, 1) += kSourceCurrent * w;
+    for (auto [c, w] : solver_->Stencil(testing::At("snk", {kXc - kB, 0, 0})).terms)
+      q(c, 1) -= kSourceCurrent * w;
     phi_.without = solver_->SolveCellCurrents(q);
     solver_->Update({testing::Sphere("insulator", {kXc, 0, 0}, kA, 0.0)});
     phi_.with_insulator = solver_->SolveCellCurrents(q);
@@ -145,7 +150,9 @@ class Spheres : public ::testing::Test {
 
   // Max over samples of |num - exact| / |exact amplitude at that radius|, uniform field.
   // Samples with r >= r_min_over_a only.
-  static double UniformFieldError(const Eigen::MatrixXd& with, double sigma1, bool print,
+  static double UniformFieldError(const Eigen::MatrixXd& with,
+                                  double sigma1,
+                                  bool print,
                                   double r_min_over_a) {
     const double e0 = kBarCurrent / (kTank.y() * kTank.z()) / kSigma0;
     const double k = (sigma1 - kSigma0) / (sigma1 + 2 * kSigma0);

@@ -2,11 +2,11 @@
 // tests/field/internal/neumann_box_green.h): dipole-to-dipole transfer resistances at three
 // resolutions, collinear, side by side and oblique pairs.
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
@@ -49,11 +49,13 @@ double Cancellation(const ElectrodePair& e, const ElectrodePair& r) {
     }
   }
   return sum / std::abs(testing::NeumannBoxTransfer(kTank, kSigma, e.plus.p_W, e.minus.p_W,
-                                                   r.plus.p_W, r.minus.p_W));
+                                                    r.plus.p_W, r.minus.p_W));
 }
 
 // An emitter whose electrodes sit at cell centres at h = 1 cm (single-cell sources there).
-ElectrodePair CentredEmitter() { return Pair("C", {0.105, 0.045, 0.045}, {0.205, 0.115, 0.075}, 5e-4); }
+ElectrodePair CentredEmitter() {
+  return Pair("C", {0.105, 0.045, 0.045}, {0.205, 0.115, 0.075}, 5e-4);
+}
 
 // Exact self-resistance of a pair of small spheres of radius a in the box: per electrode
 // 1/(4 pi sigma a) plus the regular part of G at the electrode, minus twice the coupling.
@@ -102,8 +104,8 @@ class TankExact : public ::testing::Test {
       double e[3];
       for (int l = 0; l < 3; ++l) e[l] = numerical_[l][r] / exact - 1;
       std::printf("%-20s %12.6g %6.1f %10.2e %10.2e %10.2e %7.2f %7.2f\n", cases[r].name, exact,
-                  Cancellation(Emitter(), cases[r].receiver), e[0],
-                  e[1], e[2], std::log2(std::abs(e[0] / e[1])), std::log2(std::abs(e[1] / e[2])));
+                  Cancellation(Emitter(), cases[r].receiver), e[0], e[1], e[2],
+                  std::log2(std::abs(e[0] / e[1])), std::log2(std::abs(e[1] / e[2])));
       std::printf("%90.2e\n", (4 * numerical_[2][r] - numerical_[1][r]) / 3 / exact - 1);
     }
   }
@@ -130,12 +132,13 @@ TEST_F(TankExact, SelfResistanceWithTheSubgridCorrectionMatchesSmallSpheres) {
     EXPECT_NEAR(TankExactNumerical(level, n + 1) / ExactSelf(CentredEmitter()), 1.0, kSelfTol)
         << level;
   }
-  std::printf("self-resistance: corner pair exact %.6g, error %.2e (1 cm) %.2e (5 mm);"
-              " centred pair exact %.6g, error %.2e (1 cm) %.2e (5 mm)\n",
-              ExactSelf(Emitter()), TankExactNumerical(1, n) / ExactSelf(Emitter()) - 1,
-              TankExactNumerical(2, n) / ExactSelf(Emitter()) - 1, ExactSelf(CentredEmitter()),
-              TankExactNumerical(1, n + 1) / ExactSelf(CentredEmitter()) - 1,
-              TankExactNumerical(2, n + 1) / ExactSelf(CentredEmitter()) - 1);
+  std::printf(
+      "self-resistance: corner pair exact %.6g, error %.2e (1 cm) %.2e (5 mm);"
+      " centred pair exact %.6g, error %.2e (1 cm) %.2e (5 mm)\n",
+      ExactSelf(Emitter()), TankExactNumerical(1, n) / ExactSelf(Emitter()) - 1,
+      TankExactNumerical(2, n) / ExactSelf(Emitter()) - 1, ExactSelf(CentredEmitter()),
+      TankExactNumerical(1, n + 1) / ExactSelf(CentredEmitter()) - 1,
+      TankExactNumerical(2, n + 1) / ExactSelf(CentredEmitter()) - 1);
 }
 
 TEST_F(TankExact, ConvergesAtSecondOrder) {

@@ -6,11 +6,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "common/error.h"
 #include "tests/tools/command_harness.h"
@@ -71,8 +70,8 @@ TEST(OrbitCommand, SingleMapSettlesOnClosedFormTwoCycle) {
   const double lo = (kAlpha + 1 - d) / (2 * kAlpha) - (kAlpha - 1) / kAlpha;
   EXPECT_NEAR(std::max(rows[1999].x, rows[2000].x), hi, 1e-13);
   EXPECT_NEAR(std::min(rows[1999].x, rows[2000].x), lo, 1e-13);
-  EXPECT_EQ(rows[0].x, 0.1);          // default x0 (fig:timeOsciDiagram1)
-  EXPECT_EQ(rows[5].received, 0.0);   // no coupling: exactly nothing received
+  EXPECT_EQ(rows[0].x, 0.1);         // default x0 (fig:timeOsciDiagram1)
+  EXPECT_EQ(rows[5].received, 0.0);  // no coupling: exactly nothing received
 }
 
 TEST(OrbitCommand, ReceivedTermIsThePerDipoleSum) {
@@ -112,9 +111,9 @@ TEST(OrbitCommand, MirrorReturnsTheCommonSignalTwoStepsLate) {
   // eq:coupl12 with gamma = 2, gain 2: received_n = S_n + 2 S_{n-2}, S_n = sum g^j x^j_n,
   // and no mirror term while n - gamma < 0.
   const std::string out = TempDir("orbit4") + "/o.csv";
-  ASSERT_EQ(RunCommand({"orbit", "--m", "2", "--coupling", "per-dipole", "--gains",
-                        "-0.01,-0.012", "--mirror", "--mirror-delay", "2", "--mirror-gain", "2",
-                        "--x0", "0.05,0.02", "--steps", "40", "-o", out}),
+  ASSERT_EQ(RunCommand({"orbit", "--m", "2", "--coupling", "per-dipole", "--gains", "-0.01,-0.012",
+                        "--mirror", "--mirror-delay", "2", "--mirror-gain", "2", "--x0",
+                        "0.05,0.02", "--steps", "40", "-o", out}),
             0);
   const auto rows = ReadOrbit(out);
   auto S = [&](long n) { return -0.01 * X(rows, 2, n, 0) - 0.012 * X(rows, 2, n, 1); };
@@ -190,10 +189,10 @@ TEST(OrbitCommand, DivergenceIsANumericalErrorAndKeepsTheFiniteSteps) {
 
 TEST(BifurcationCommand, SingleAlphaGivesTheClosedFormTwoCycle) {
   const std::string out = TempDir("bif1") + "/b.csv";
-  ASSERT_EQ(RunCommand({"bifurcation", "--param", "alpha", "--from", "3.1", "--to", "3.1",
-                        "--values", "1", "--attempts", "5", "--transient", "3000", "--keep", "4",
-                        "-o", out}),
-            0);
+  ASSERT_EQ(
+      RunCommand({"bifurcation", "--param", "alpha", "--from", "3.1", "--to", "3.1", "--values",
+                  "1", "--attempts", "5", "--transient", "3000", "--keep", "4", "-o", out}),
+      0);
   std::istringstream in(ReadFile(out));
   std::string line;
   std::getline(in, line);
@@ -215,10 +214,11 @@ TEST(BifurcationCommand, SingleAlphaGivesTheClosedFormTwoCycle) {
 
 TEST(BifurcationCommand, OutputIsIdenticalForAnyThreadCount) {
   const std::string dir = TempDir("bif2");
-  const std::vector<std::string> base{"bifurcation", "--m", "5", "--coupling", "per-dipole",
-                                      "--random-gains", "--param", "e", "--from", "-0.03", "--to",
-                                      "0.01", "--values", "21", "--attempts", "7",
-                                      "--transient", "300", "--keep", "8", "-o"};
+  const std::vector<std::string> base{
+      "bifurcation", "--m", "5",          "--coupling", "per-dipole",  "--random-gains",
+      "--param",     "e",   "--from",     "-0.03",      "--to",        "0.01",
+      "--values",    "21",  "--attempts", "7",          "--transient", "300",
+      "--keep",      "8",   "-o"};
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   auto a = base;
@@ -251,16 +251,18 @@ TEST(BifurcationCommand, BadValuesNameTheOptionAndRange) {
               HasSubstr("--keep = 0; must be in [1, 1e7]"));
   EXPECT_THAT(InputErrorOf({"bifurcation", "--device", "1", "-o", out}),
               HasSubstr("--device = 1; must be in [0, m - 1]"));
-  EXPECT_THAT(InputErrorOf({"bifurcation", "--values", "1", "--from", "3", "--to", "3.5", "-o",
-                            out}),
-              HasSubstr("--values = 1 with --from = 3 != --to = 3.5"));
+  EXPECT_THAT(
+      InputErrorOf({"bifurcation", "--values", "1", "--from", "3", "--to", "3.5", "-o", out}),
+      HasSubstr("--values = 1 with --from = 3 != --to = 3.5"));
 }
 
 TEST(BifurcationCommand, SweepOverMKeepsEveryDeviceCountInTheCsv) {
   const std::string out = TempDir("bif4") + "/b.csv";
-  ASSERT_EQ(RunCommand({"bifurcation", "--coupling", "per-dipole", "--random-gains", "--param",
-                        "m", "--from", "2", "--to", "6", "--values", "5", "--attempts", "3",
-                        "--transient", "100", "--keep", "2", "-o", out}),
+  ASSERT_EQ(RunCommand({"bifurcation", "--coupling", "per-dipole",  "--random-gains",
+                        "--param",     "m",          "--from",      "2",
+                        "--to",        "6",          "--values",    "5",
+                        "--attempts",  "3",          "--transient", "100",
+                        "--keep",      "2",          "-o",          out}),
             0);
   std::istringstream in(ReadFile(out));
   std::string line;
@@ -272,8 +274,8 @@ TEST(BifurcationCommand, SweepOverMKeepsEveryDeviceCountInTheCsv) {
 
 TEST(PaperCommand, WritesMarkdownAndJsonWithEveryVerdict) {
   const std::string dir = TempDir("paper");
-  ASSERT_EQ(RunCommand({"paper", "-o", dir, "--attempts", "6", "--coll-steps", "800",
-                        "--transient", "400"}),
+  ASSERT_EQ(RunCommand({"paper", "-o", dir, "--attempts", "6", "--coll-steps", "800", "--transient",
+                        "400"}),
             0);
   const auto json = nlohmann::json::parse(ReadFile(dir + "/paper-claims.json"));
   ASSERT_TRUE(json.contains("claims"));

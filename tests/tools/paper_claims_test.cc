@@ -1,6 +1,8 @@
 // Tests of `shoal paper`'s claim table (tools/paper_claims.h): every computed value is checked
 // against an independent derivation (closed forms, hand-derived eigenvalue conditions, Jury
 // stability conditions, or a naive re-simulation written here), never against itself.
+#include "tools/paper_claims.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -15,7 +17,6 @@
 #include "oscillators/network.h"
 #include "oscillators/second_iterate.h"
 #include "tools/paper_claim_sections.h"
-#include "tools/paper_claims.h"
 
 namespace shoal::tools {
 namespace {
@@ -287,7 +288,7 @@ NaiveMirrorStats NaiveMirror(bool mirror, int attempts) {
     std::vector<double> g(m), x(m);
     for (auto& v : g) v = kE - kSpread * u(gen);
     for (auto& v : x) v = 0.1 * u(gen);
-    std::vector<double> s_hist;            // S_n
+    std::vector<double> s_hist;             // S_n
     std::vector<std::vector<double>> rows;  // x_n
     rows.push_back(x);
     for (int n = 0; n < steps; ++n) {
@@ -397,8 +398,8 @@ TEST(PaperClaimsDelayed, StationaryStateSolvesDelayed3Eqs) {
   // Logistic form x = a x (1 - x) + (k3 + k4) x -> (a - 1 + k3 + k4)/a: the printed formula.
   EXPECT_NEAR(Value(c, "logistic_x"), (kAlpha - 1 + 0.1) / kAlpha, 1e-14);
   // Stray alpha: x = a x (2 - a x - a) + (k3+k4) x -> (2a - a^2 - 1 + k3 + k4)/a^2.
-  EXPECT_NEAR(Value(c, "stray-alpha_x"), (2 * kAlpha - kAlpha * kAlpha - 1 + 0.1) / (kAlpha * kAlpha),
-              1e-14);
+  EXPECT_NEAR(Value(c, "stray-alpha_x"),
+              (2 * kAlpha - kAlpha * kAlpha - 1 + 0.1) / (kAlpha * kAlpha), 1e-14);
   EXPECT_EQ(c.verdict, Verdict::kFails);
 }
 
@@ -433,7 +434,8 @@ int NaivePeriod(double a, double k3, double k4) {
   }
   for (int p : {1, 2, 4, 8}) {
     bool ok = true;
-    for (size_t n = x.size() - 64; n + p < x.size() && ok; ++n) ok = std::abs(x[n + p] - x[n]) < 1e-9;
+    for (size_t n = x.size() - 64; n + p < x.size() && ok; ++n)
+      ok = std::abs(x[n + p] - x[n]) < 1e-9;
     if (ok) return p;
   }
   return 0;

@@ -27,8 +27,10 @@ inline Electrode At(const std::string& name, const Eigen::Vector3d& p, double ra
   return e;
 }
 
-inline ElectrodePair Pair(const std::string& name, const Eigen::Vector3d& plus,
-                          const Eigen::Vector3d& minus, double radius = 1e-3) {
+inline ElectrodePair Pair(const std::string& name,
+                          const Eigen::Vector3d& plus,
+                          const Eigen::Vector3d& minus,
+                          double radius = 1e-3) {
   return {name, At(name + "+", plus, radius), At(name + "-", minus, radius)};
 }
 
@@ -42,8 +44,11 @@ inline Shape Sphere(const std::string& name, const Eigen::Vector3d& c, double r,
   return s;
 }
 
-inline Shape Box(const std::string& name, const Eigen::Vector3d& c, const Eigen::Vector3d& half,
-                 double sigma, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
+inline Shape Box(const std::string& name,
+                 const Eigen::Vector3d& c,
+                 const Eigen::Vector3d& half,
+                 double sigma,
+                 const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) {
   Shape s;
   s.name = name;
   s.kind = ShapeKind::kBox;

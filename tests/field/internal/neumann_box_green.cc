@@ -33,8 +33,8 @@ double NeumannBoxGreen(const Eigen::Vector3d& size,
   // Mode (0, 0): -g'' = delta - 1/La, g = -max(x, s) + (x^2 + s^2) / (2 La) + La / 3, the
   // constant making its mean zero, so G has zero mean over the box whatever the line axis
   // (the expansions then agree exactly, not only up to a constant).
-  double sum = (-std::max(x[a], xs[a]) + (x[a] * x[a] + xs[a] * xs[a]) / (2 * La) + La / 3) /
-               (Lb * Lc);
+  double sum =
+      (-std::max(x[a], xs[a]) + (x[a] * x[a] + xs[a] * xs[a]) / (2 * La) + La / 3) / (Lb * Lc);
   // Modes with k = pi sqrt((m/Lb)^2 + (n/Lc)^2) > 0; exp(-k dist) < 1e-16 beyond k_max.
   const double k_max = 37.0 / dist;
   const int m_max = static_cast<int>(k_max * Lb / kPi) + 1;
@@ -59,8 +59,10 @@ double NeumannBoxTransfer(const Eigen::Vector3d& size,
                           const Eigen::Vector3d& e_minus,
                           const Eigen::Vector3d& r_plus,
                           const Eigen::Vector3d& r_minus) {
-  return NeumannBoxGreen(size, sigma, r_plus, e_plus) - NeumannBoxGreen(size, sigma, r_plus, e_minus) -
-         NeumannBoxGreen(size, sigma, r_minus, e_plus) + NeumannBoxGreen(size, sigma, r_minus, e_minus);
+  return NeumannBoxGreen(size, sigma, r_plus, e_plus) -
+         NeumannBoxGreen(size, sigma, r_plus, e_minus) -
+         NeumannBoxGreen(size, sigma, r_minus, e_plus) +
+         NeumannBoxGreen(size, sigma, r_minus, e_minus);
 }
 
 }  // namespace shoal::field::testing

@@ -3,9 +3,10 @@
 /// [0, Lx] x [0, Ly] x [0, Lz] (all walls zero normal current), independent of the solver.
 ///
 /// G solves -sigma lap G = delta(x - x') - 1 / V with dG/dn = 0 on the walls (the uniform
-/// sink makes the pure-Neumann problem solvable) and has zero mean over the box. It is summed as a double cosine series over
-/// two axes with the exact 1D Green's function along the third ("line" axis), whose terms
-/// decay like exp(-k |x - x'|): the line axis is the one where the points differ most.
+/// sink makes the pure-Neumann problem solvable) and has zero mean over the box. It is summed as a
+/// double cosine series over two axes with the exact 1D Green's function along the third ("line"
+/// axis), whose terms decay like exp(-k |x - x'|): the line axis is the one where the points differ
+/// most.
 
 #include <Eigen/Core>
 

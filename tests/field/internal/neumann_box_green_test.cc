@@ -4,10 +4,10 @@
 
 #include "tests/field/internal/neumann_box_green.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numbers>
-
-#include <gtest/gtest.h>
 
 namespace shoal::field::testing {
 namespace {
@@ -48,7 +48,8 @@ TEST(NeumannBoxTransfer, DipoleFarFromWallsIsTheFreeSpaceDipolePotential) {
   // away) changes R by about (r / 2 m)^3 ~ 2e-5 of it (r = 5 cm), a few 1e-4 in all.
   const Eigen::Vector3d cube(2, 2, 2), c(1, 1, 1);
   const Eigen::Vector3d ep = c, em = c + Eigen::Vector3d(0.02, 0, 0);
-  const Eigen::Vector3d rp = c + Eigen::Vector3d(0, 0.05, 0), rm = c + Eigen::Vector3d(0.02, 0.05, 0);
+  const Eigen::Vector3d rp = c + Eigen::Vector3d(0, 0.05, 0),
+                        rm = c + Eigen::Vector3d(0.02, 0.05, 0);
   auto free = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return 1 / (4 * std::numbers::pi * kSigma * (a - b).norm());
   };
