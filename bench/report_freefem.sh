@@ -10,7 +10,11 @@
 #
 # Resolutions are h = 7.5 cm / m (every electrode on a cell corner / mesh vertex). Each tool is
 # refined through its list and stops at the first run within 1e-3 of the exact R, or after a
-# run that took longer than 60 s wall. Runtime about 2-3 min on a loaded 2-core machine.
+# run that took longer than 60 s wall; the first grid that meets it is run again with the
+# iterative tolerance 1e-6 instead of 1e-10 (both tools). SHOAL_CHOLMOD_M (default 10) sets
+# the one CHOLMOD row. Runtime about 3 min on the loaded 2-core machine (load average ~13).
+# The unquoted $(...) in `set --` split result fields into words on purpose:
+# shellcheck disable=SC2046
 set -euo pipefail
 build=${1:?usage: report_freefem.sh <build dir>}
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -39,6 +43,7 @@ auto_reason=""
 shoal_run() {  # shoal_run <solver> <m> <tol> <label>: appends a row, sets r and wall
   out=$("$bench" --solver "$1" --tol "$3" "$(hof "$2")")
   set -- "$@" $(echo "$out" | awk '$1 == "RESULT" {print $5, $7, $9, $13, $15}')
+  [ -n "${9:-}" ] || { echo "report_freefem.sh: field_static_tank gave no RESULT (m = $2)" >&2; exit 1; }
   echo "shoal|$4|$2|$5|$6 cells|$7|$8|$9||$3" >> "$rows"
   r=$7 wall=$8
   auto_reason=$(echo "$out" | sed -n 's/^AUTO //p')
@@ -80,6 +85,7 @@ if [ -n "$ff" ]; then
     # $3 $4: mesh-writing run wall, CPU; $5 $6: solving run wall, CPU.
     local ndof detail cpu
     set -- "$@" $(awk '$1 == "RESULT" {print $7, $9, $11, $13, $15}' "$tmp/r.out")
+    [ -n "${11:-}" ] || { echo "report_freefem.sh: tank_static.edp gave no RESULT (m = $1)" >&2; exit 1; }
     ndof=$7 r=$8
     detail="mesh write $3 s wall; solving run $5 s wall, in-script CPU: read ${9} s, assembly ${10} s, CG ${11} s"
     wall=$(awk -v a="$3" -v b="$5" -v s="$start_wall" 'BEGIN {printf "%.3f", a + b - 2 * s}')

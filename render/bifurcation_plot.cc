@@ -40,7 +40,7 @@ Image RenderBifurcationPlot(Renderer& renderer, const std::vector<double>& p,
   const int w = static_cast<int>(std::lround(f.x1 - f.x0)), h = static_cast<int>(std::lround(f.y1 - f.y0));
   const double area = static_cast<double>(w) * h;
   const double alpha = o.point_alpha > 0 ? std::min(o.point_alpha, 1.0)
-                                         : std::clamp(area / static_cast<double>(count), 0.02, 0.9);
+                                         : std::clamp(0.3 * area / static_cast<double>(count), 0.01, 0.9);
   std::vector<uint32_t> counts(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
   for (size_t i = 0; i < p.size(); ++i) {
     if (!std::isfinite(p[i]) || !std::isfinite(x[i])) continue;

@@ -17,8 +17,8 @@ struct BifurcationPlotOptions {
   PlotFrameOptions frame;
   std::string parameter_label = "α";  ///< x axis
   std::string state_label = "x";      ///< y axis
-  /// Opacity of one point; <= 0 picks clamp(plot area / points, 0.02, 0.9) so that about one
-  /// point per pixel is opaque and denser regions saturate gradually.
+  /// Opacity of one point; <= 0 picks clamp(0.3 plot area [px] / points, 0.01, 0.9): a pixel
+  /// hit as often as the average pixel stays translucent and dense regions saturate gradually.
   double point_alpha = 0;
   Color color = Color::Hex(0x08306b);
 };
