@@ -62,8 +62,7 @@ double CpuSeconds() {
 }
 
 double ExactR() {
-  return shoal::field::testing::NeumannBoxTransfer(kTank, kSigma, kEplus, kEminus, kRplus,
-                                                   kRminus);
+  return shoal::field::testing::NeumannBoxTransfer(kTank, kSigma, kEplus, kEminus, kRplus, kRminus);
 }
 
 int Run(int argc, char** argv) {
@@ -81,21 +80,27 @@ int Run(int argc, char** argv) {
       continue;
     }
     if (arg == "--tol" && i + 1 < argc) {
-      tol = std::strtod(argv[++i], nullptr);
+      const std::string value = argv[++i];
+      char* end = nullptr;
+      tol = std::strtod(value.c_str(), &end);
+      if (end == value.c_str() || *end != '\0' || !(tol > 0 && tol < 1)) {
+        throw shoal::InputError("field_static_tank: --tol " + value + "; must be in (0, 1)");
+      }
       continue;
     }
     char* end = nullptr;
     const double h = std::strtod(arg.c_str(), &end);
     if (end == arg.c_str() || *end != '\0' || !(h > 0)) {
-      throw shoal::InputError("field_static_tank: argument '" + arg +
-                              "' is not a positive cell size [m] (or --exact, --solver NAME, --tol X)");
+      throw shoal::InputError(
+          "field_static_tank: argument '" + arg +
+          "' is not a positive cell size [m] (or --exact, --solver NAME, --tol X)");
     }
     hs.push_back(h);
   }
   shoal::field::SolverStrategyOptions options;
   options.kind = shoal::field::ParseSolverKind(solver, {"field_static_tank --solver", 0, 0});
-  options.changed_cells_per_update = 0;  // static geometry: nothing moves
-  options.rhs_per_update = 1;            // one emitter pair
+  options.changed_cells_per_update = 0;   // static geometry: nothing moves
+  options.rhs_per_update = 1;             // one emitter pair
   options.pfmg.relative_tolerance = tol;  // validated by MakeSolverFactory (InputError)
   const double exact = ExactR();
   const ElectrodePair emitter = MakePair("E", kEplus, kEminus);
@@ -115,17 +120,17 @@ int Run(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     const double cpu = CpuSeconds() - cpu0;
     const double r = t.R(0, 0);
-    const shoal::field::SolverChoice choice = shoal::field::ChooseSolver(
-        options, spec.grid.nx, spec.grid.ny, spec.grid.nz);
+    const shoal::field::SolverChoice choice =
+        shoal::field::ChooseSolver(options, spec.grid.nx, spec.grid.ny, spec.grid.nz);
     std::printf("RESULT shoal %s h %.6g cells %lld R %.12g rel_err %.3e wall %.4f cpu %.4f\n",
                 shoal::field::ToString(choice.kind).c_str(), h,
                 static_cast<long long>(spec.grid.num_cells()), r, r / exact - 1, wall, cpu);
     // What the automatic strategy would pick for this grid (static geometry, one RHS).
     shoal::field::SolverStrategyOptions auto_options = options;
     auto_options.kind = shoal::field::SolverKind::kAuto;
-    std::printf("AUTO %s\n", shoal::field::ChooseSolver(auto_options, spec.grid.nx, spec.grid.ny,
-                                                        spec.grid.nz)
-                                  .reason.c_str());
+    std::printf("AUTO %s\n",
+                shoal::field::ChooseSolver(auto_options, spec.grid.nx, spec.grid.ny, spec.grid.nz)
+                    .reason.c_str());
     std::fflush(stdout);
   }
   return 0;

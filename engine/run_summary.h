@@ -21,8 +21,10 @@ namespace shoal::engine {
 /// for |k2| <= 1; 1e-2 accepts that and still separates period 2 from period 4 splits (which
 /// are O(10 %) of the amplitude in the paper's mirror experiments).
 inline constexpr double kSummaryRelTolerance = 1e-2;
-/// Longest steady-state window analysed [ticks] (the last ticks of the run).
-inline constexpr int kSummaryWindow = 256;
+/// Longest steady-state window analysed [ticks] (the last ticks of the run): 64 ticks of 2 ms
+/// are short against the beat of clocks 0.2 Hz apart (5 s, paper Part 3), whose slow
+/// amplitude exchange would otherwise hide the period.
+inline constexpr int kSummaryWindow = 64;
 
 struct DeviceSummary {
   std::string name, mode, role;

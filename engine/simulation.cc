@@ -978,7 +978,7 @@ struct Simulation::Impl {
       const double t1 = (k + 1 == steps) ? duration : (k + 1) * dt;
       if (options.stop_requested && options.stop_requested->load()) {
         result.status = RunStatus::kInterrupted;
-        result.message = "interrupted by a signal at t = " + std::to_string(time) + " s";
+        result.message = "interrupted by a signal at t = " + std::to_string(t0) + " s";
         return;
       }
       while (next_body_event < body_events.size() && body_events[next_body_event].time <= t0) {

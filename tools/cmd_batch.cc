@@ -4,11 +4,11 @@
 // (--jobs), across MPI ranks (under mpirun), or as one shard of a job array (--shard), and
 // writes RESULTS/manifest.json and RESULTS/results.csv. `shoal batch --merge A B -o OUT`
 // joins shard folders.
+#include <fmt/format.h>
 #include <sched.h>
 #include <unistd.h>
 
 #include <filesystem>
-#include <fmt/format.h>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,7 +65,9 @@ RunnerConfig MakeRunnerConfig(int jobs, int threads_per_run, int cores) {
 }
 
 // Lists the runs that did not complete, then the totals.
-void Report(const Manifest& manifest, const std::filesystem::path& results, const BatchOutcome& outcome,
+void Report(const Manifest& manifest,
+            const std::filesystem::path& results,
+            const BatchOutcome& outcome,
             Progress* progress) {
   size_t listed = 0;
   for (const RunRecord& r : manifest.runs) {
@@ -75,12 +77,16 @@ void Report(const Manifest& manifest, const std::filesystem::path& results, cons
                  r.error.substr(0, r.error.find('\n')));
     }
   }
-  const std::string message = fmt::format(
-      "{} of {} runs complete{}{}; results in {}", outcome.complete,
-      outcome.complete + outcome.not_complete,
-      outcome.not_complete ? fmt::format(", {} not (details in manifest.json)", outcome.not_complete) : "",
-      outcome.interrupt_signal ? fmt::format(", interrupted by {}", SignalName(outcome.interrupt_signal)) : "",
-      (results / "results.csv").string());
+  const std::string message =
+      fmt::format("{} of {} runs complete{}{}; results in {}", outcome.complete,
+                  outcome.complete + outcome.not_complete,
+                  outcome.not_complete
+                      ? fmt::format(", {} not (details in manifest.json)", outcome.not_complete)
+                      : "",
+                  outcome.interrupt_signal
+                      ? fmt::format(", interrupted by {}", SignalName(outcome.interrupt_signal))
+                      : "",
+                  (results / "results.csv").string());
   if (progress) {
     progress->Finish(message);
   } else {
@@ -97,9 +103,11 @@ void WriteCurve(const Manifest& manifest, const std::filesystem::path& results) 
   for (const std::string& p : manifest.parameters) {
     if (p != manifest.plot_x) group_by.push_back(p);
   }
-  const auto curves = SweepCurves(table, manifest.plot_x, manifest.plot_y, group_by,
-                                  shoal::SourceLocation{manifest.sweep_file + " [sweep.plot]", 0, 0});
-  shoal::WriteFileAtomic(results / "sweep_curve.csv", CurveCsv(curves, manifest.plot_x, manifest.plot_y));
+  const auto curves =
+      SweepCurves(table, manifest.plot_x, manifest.plot_y, group_by,
+                  shoal::SourceLocation{manifest.sweep_file + " [sweep.plot]", 0, 0});
+  shoal::WriteFileAtomic(results / "sweep_curve.csv",
+                         CurveCsv(curves, manifest.plot_x, manifest.plot_y));
   std::vector<shoal::render::SweepSeries> series;
   for (const LabelledCurve& c : curves) {
     shoal::render::SweepSeries s;
@@ -113,8 +121,9 @@ void WriteCurve(const Manifest& manifest, const std::filesystem::path& results) 
   }
   shoal::render::SweepPlotOptions options;
   options.frame.title = fmt::format("{} against {}", manifest.plot_y, manifest.plot_x);
-  options.frame.subtitle = fmt::format("{}: mean and standard deviation over replicates",
-                                       std::filesystem::path(manifest.sweep_file).filename().string());
+  options.frame.subtitle =
+      fmt::format("{}: mean and standard deviation over replicates",
+                  std::filesystem::path(manifest.sweep_file).filename().string());
   options.x_label = manifest.plot_x;
   options.y_label = manifest.plot_y;
   try {
@@ -135,7 +144,8 @@ int RunMerge(const BatchOptions& o) {
   const Manifest merged = MergeResults(inputs, o.output);
   const BatchOutcome outcome = [&] {
     BatchOutcome b;
-    for (const RunRecord& r : merged.runs) (r.status == RunStatus::kComplete ? b.complete : b.not_complete)++;
+    for (const RunRecord& r : merged.runs)
+      (r.status == RunStatus::kComplete ? b.complete : b.not_complete)++;
     return b;
   }();
   Report(merged, o.output, outcome, nullptr);
@@ -186,8 +196,9 @@ int RunBatch(const BatchOptions& o) {
                             fmt::format("{}; must be in [1, 4096] (0 = one per core)", o.jobs));
   }
   if (o.threads_per_run < 0 || o.threads_per_run > 4096) {
-    throw shoal::InputError(shoal::SourceLocation{"--threads-per-run", 0, 0},
-                            fmt::format("{}; must be in [1, 4096] (0 = cores / jobs)", o.threads_per_run));
+    throw shoal::InputError(
+        shoal::SourceLocation{"--threads-per-run", 0, 0},
+        fmt::format("{}; must be in [1, 4096] (0 = cores / jobs)", o.threads_per_run));
   }
   InstallInterruptHandlers();
   const int cores = AvailableCores();
@@ -203,11 +214,14 @@ int RunBatch(const BatchOptions& o) {
   if (o.dry_run) {
     for (const RunRecord& r : plan.manifest.runs) {
       std::string values;
-      for (size_t p = 0; p < r.values.size(); ++p) values += fmt::format(" {}={}", plan.manifest.parameters[p], r.values[p]);
-      fmt::print("{} {}{} seed={} {}\n", r.index, r.dir, values, r.seed ? std::to_string(*r.seed) : "-",
+      for (size_t p = 0; p < r.values.size(); ++p)
+        values += fmt::format(" {}={}", plan.manifest.parameters[p], r.values[p]);
+      fmt::print("{} {}{} seed={} {}\n", r.index, r.dir, values,
+                 r.seed ? std::to_string(*r.seed) : "-",
                  r.status == RunStatus::kComplete ? "complete" : "to run");
     }
-    fmt::print(stderr, "batch: {} runs valid, {} to run\n", plan.manifest.runs.size(), plan.todo.size());
+    fmt::print(stderr, "batch: {} runs valid, {} to run\n", plan.manifest.runs.size(),
+               plan.todo.size());
     return 0;
   }
   const int jobs = o.jobs > 0 ? o.jobs : cores;
@@ -221,16 +235,20 @@ int RunBatch(const BatchOptions& o) {
 }
 
 static shoal::tools::CommandRegistrar reg(
-    "batch", "Run a parameter sweep ([sweep] in a scene file), locally, under MPI or as shards",
+    "batch",
+    "Run a parameter sweep ([sweep] in a scene file), locally, under MPI or as shards",
     [](CLI::App& sub) {
       auto o = std::make_shared<BatchOptions>();
       sub.add_option("SWEEP", o->sweep, "Scene file with a [sweep] section");
       sub.add_option("-o,--output", o->output, "Result folder (RESULTS)")->required();
-      sub.add_option("-j,--jobs", o->jobs, "Runs at once on this machine or rank (0: one per core)");
+      sub.add_option("-j,--jobs", o->jobs,
+                     "Runs at once on this machine or rank (0: one per core)");
       sub.add_option("--threads-per-run", o->threads_per_run,
                      "OMP_NUM_THREADS of each run unless set (0: cores / jobs)");
-      sub.add_option("--shard", o->shard, "Run only shard K of N (K/N, 0-based; auto/N: Slurm array)");
-      sub.add_option("--merge", o->merge, "Join these shard result folders into -o")->expected(1, -1);
+      sub.add_option("--shard", o->shard,
+                     "Run only shard K of N (K/N, 0-based; auto/N: Slurm array)");
+      sub.add_option("--merge", o->merge, "Join these shard result folders into -o")
+          ->expected(1, -1);
       sub.add_flag("--dry-run", o->dry_run, "Validate and list the runs, run nothing");
       return [o]() -> int { return RunBatch(*o); };
     });

@@ -325,7 +325,7 @@ PaperClaim K4RangeClaim(const PaperClaimsOptions& options) {
       if (neg.dominant_period[k] == 4) top = std::max(top, neg.values[k]);
     }
     values[fmt::format("k3_{}_largest_period4_k4", k3)] = top;
-    text += fmt::format("period 4 only for k4 <= {:.2f}; ", top);
+    text += fmt::format("largest k4 <= 0 with period 4 (grid 0.01 on [-0.4, 0]): {:.2f}; ", top);
   }
   PaperClaim c;
   c.id = "k4-period-four-range";

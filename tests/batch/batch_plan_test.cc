@@ -36,9 +36,8 @@ values = [0.01, 0.02, 0.03]
 void FinishRun(BatchPlan& plan, size_t position) {
   RunRecord& r = plan.manifest.runs[position];
   const auto dir = plan.results_dir / "runs" / r.dir;
-  WriteText(dir / "summary.json",
-            "{\"status\": \"complete\", \"devices\": {\"D1\": {\"period\": " + std::to_string(r.index % 3 + 1) +
-                "}}}");
+  WriteText(dir / "summary.json", "{\"status\": \"complete\", \"devices\": {\"D1\": {\"period\": " +
+                                      std::to_string(r.index % 3 + 1) + "}}}");
   r.status = RunStatus::kComplete;
   WriteRunRecord(dir, r);
 }
@@ -60,7 +59,8 @@ TEST(PlanBatch, TypoFailsBeforeAnythingIsWritten) {
   std::string text = kSweep;
   text.replace(text.find("\"tank.water_conductivity\""), 25, "\"tank.water_conductivty\"");
   WriteText(tmp.path() / "sweep.toml", text);
-  EXPECT_THROW(PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr), InputError);
+  EXPECT_THROW(PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr),
+               InputError);
   EXPECT_FALSE(std::filesystem::exists(tmp.path() / "out"));
 }
 
@@ -76,7 +76,8 @@ TEST(PlanBatch, InvalidPointSceneNamesThePointAndTheParameter) {
     PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, validator);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("sweep.toml:11:8: sweep point 4: tank.water_conductivity = 0.03"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("sweep.toml:11:8: sweep point 4: tank.water_conductivity = 0.03"));
     EXPECT_THAT(e.what(), HasSubstr("water_conductivity too high"));
   }
 }
@@ -84,7 +85,8 @@ TEST(PlanBatch, InvalidPointSceneNamesThePointAndTheParameter) {
 TEST(PlanBatch, ShardKeepsEveryNthRun) {
   TempDir tmp;
   WriteText(tmp.path() / "sweep.toml", kSweep);
-  const BatchPlan plan = PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{1, 4}, nullptr);
+  const BatchPlan plan =
+      PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{1, 4}, nullptr);
   ASSERT_EQ(plan.manifest.runs.size(), 2u);  // of 6 runs: indices 1 and 5
   EXPECT_EQ(plan.manifest.runs[0].index, 1u);
   EXPECT_EQ(plan.manifest.runs[1].index, 5u);
@@ -103,7 +105,8 @@ TEST(PlanBatch, ResumeSkipsRunsFinishedForTheSameScene) {
   running.status = RunStatus::kRunning;
   WriteRunRecord(first.results_dir / "runs" / running.dir, running);
 
-  const BatchPlan second = PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
+  const BatchPlan second =
+      PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
   EXPECT_EQ(second.todo, (std::vector<size_t>{1, 2, 4, 5}));
   EXPECT_EQ(second.manifest.runs[0].status, RunStatus::kComplete);
   EXPECT_EQ(second.manifest.runs[4].status, RunStatus::kInterrupted);
@@ -118,7 +121,8 @@ TEST(PlanBatch, ChangedSceneIsNotMistakenForAFinishedRun) {
   std::string changed = kSweep;
   changed.replace(changed.find("0.6, 0.3, 0.3"), 13, "0.8, 0.3, 0.3");
   WriteText(tmp.path() / "sweep.toml", changed);
-  const BatchPlan second = PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
+  const BatchPlan second =
+      PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
   EXPECT_EQ(second.todo.size(), 6u);
   EXPECT_NE(second.manifest.runs[0].scene_hash, first.manifest.runs[0].scene_hash);
   ASSERT_EQ(second.stale_dirs.size(), 1u);
@@ -160,7 +164,8 @@ TEST(MergeResults, ShardsMergeToTheSingleFolderTable) {
   for (size_t p = 0; p < whole.manifest.runs.size(); ++p) FinishRun(whole, p);
   WriteBatchOutputs(whole);
   for (int k = 0; k < 2; ++k) {
-    BatchPlan shard = PlanBatch(sweep, tmp.path() / ("shard" + std::to_string(k)), Shard{k, 2}, nullptr);
+    BatchPlan shard =
+        PlanBatch(sweep, tmp.path() / ("shard" + std::to_string(k)), Shard{k, 2}, nullptr);
     for (size_t p = 0; p < shard.manifest.runs.size(); ++p) FinishRun(shard, p);
     WriteBatchOutputs(shard);
   }
@@ -168,7 +173,8 @@ TEST(MergeResults, ShardsMergeToTheSingleFolderTable) {
   const std::string expected = ReadText(tmp.path() / "whole" / "results.csv");
   EXPECT_THAT(expected, HasSubstr("D1.period"));
   EXPECT_EQ(ReadText(tmp.path() / "merged" / "results.csv"), expected);
-  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "merged" / "runs" / whole.manifest.runs[3].dir / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(tmp.path() / "merged" / "runs" / whole.manifest.runs[3].dir /
+                                      "summary.json"));
 }
 
 TEST(MergeResults, MissingShardIsReportedWithTheMissingRuns) {
@@ -180,7 +186,8 @@ TEST(MergeResults, MissingShardIsReportedWithTheMissingRuns) {
     MergeResults({tmp.path() / "s0"}, tmp.path() / "merged");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("3 of the sweep's 6 runs are in none of the folders (runs 1, 3, 5)"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("3 of the sweep's 6 runs are in none of the folders (runs 1, 3, 5)"));
   }
   EXPECT_FALSE(std::filesystem::exists(tmp.path() / "merged"));
 }

@@ -1,9 +1,8 @@
 // Its own test program: the interrupt flag is process-wide and, once raised, stays raised.
 #include "tools/batch/interrupt.h"
 
-#include <signal.h>
-
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <chrono>
 #include <thread>
@@ -47,7 +46,8 @@ values = [1.0, 2.0, 3.0]
   Progress progress(plan.todo.size(), 0, false, sink);
   const auto t0 = std::chrono::steady_clock::now();
   const BatchOutcome outcome = RunBatchLocal(plan, pool, progress, 0.0);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   killer.join();
   std::fclose(sink);
   EXPECT_EQ(outcome.interrupt_signal, SIGTERM);

@@ -18,9 +18,11 @@ TEST(FlattenSummary, DevicesObjectGivesNameDotKeyColumns) {
     "devices": {"D1": {"period": 2, "ratio": -0.5}, "D2": {"period": 4, "mirror": true}},
     "run": {"steps": 100}
   })");
-  EXPECT_EQ(FlattenSummary(summary),
-            (Flat{{"D1.period", "2"}, {"D1.ratio", "-0.5"}, {"D2.period", "4"},
-                  {"D2.mirror", "true"}, {"run.steps", "100"}}));
+  EXPECT_EQ(FlattenSummary(summary), (Flat{{"D1.period", "2"},
+                                           {"D1.ratio", "-0.5"},
+                                           {"D2.period", "4"},
+                                           {"D2.mirror", "true"},
+                                           {"run.steps", "100"}}));
 }
 
 TEST(FlattenSummary, DevicesArrayUsesTheirNames) {

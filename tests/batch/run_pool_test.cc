@@ -1,10 +1,9 @@
 #include "tools/batch/run_pool.h"
 
-#include <signal.h>
-#include <stdlib.h>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <stdlib.h>
 
 #include <chrono>
 #include <thread>

@@ -38,7 +38,9 @@ TEST(Shard, ParsesExplicitKOverN) {
 
 TEST(Shard, AutoTakesTheSlurmArrayTaskRelativeToItsMinimum) {
   EXPECT_EQ(ParseShard("auto/4", Env({{"SLURM_ARRAY_TASK_ID", "3"}})).k, 3);
-  EXPECT_EQ(ParseShard("auto/4", Env({{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_MIN", "1"}})).k, 2);
+  EXPECT_EQ(
+      ParseShard("auto/4", Env({{"SLURM_ARRAY_TASK_ID", "3"}, {"SLURM_ARRAY_TASK_MIN", "1"}})).k,
+      2);
 }
 
 TEST(Shard, RejectsKOutsideRange) {

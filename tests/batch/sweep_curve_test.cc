@@ -59,8 +59,10 @@ TEST(SweepCurve, CsvHasOneLinePerX) {
 TEST(SweepCurve, OtherSweptColumnsSplitTheCurves) {
   ResultsTable t;
   t.columns = {"e", "m", "status", "r"};
-  t.rows = {{"-0.01", "5", "complete", "1"}, {"-0.01", "10", "complete", "2"},
-            {"-0.02", "5", "complete", "3"}, {"-0.02", "10", "complete", "5"},
+  t.rows = {{"-0.01", "5", "complete", "1"},
+            {"-0.01", "10", "complete", "2"},
+            {"-0.02", "5", "complete", "3"},
+            {"-0.02", "10", "complete", "5"},
             {"-0.01", "5", "complete", "3"}};
   const auto curves = SweepCurves(t, "e", "r", {"m"}, SourceLocation{});
   ASSERT_EQ(curves.size(), 2u);

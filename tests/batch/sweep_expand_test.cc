@@ -152,8 +152,10 @@ values = [0.01, 0.02]
 [[sweep.parameter]]
 path = "tank.water_conductivity"
 values = [0.01, 0.02]
-)"), spec, points[0]));
-  EXPECT_NE(Fnv1a64(PointScene(scene, spec, points[0])), Fnv1a64(PointScene(scene, spec, points[1])));
+)"),
+                                                           spec, points[0]));
+  EXPECT_NE(Fnv1a64(PointScene(scene, spec, points[0])),
+            Fnv1a64(PointScene(scene, spec, points[1])));
 }
 
 TEST(Hash, Fnv1a64MatchesPublishedTestVectors) {

@@ -34,7 +34,9 @@ name = "D1"
 k2 = -0.05
 )";
 
-SweepSpec Parse(const std::string& sweep) { return ParseSweepSpec(ParseToml(kBase + sweep), "sweep.toml"); }
+SweepSpec Parse(const std::string& sweep) {
+  return ParseSweepSpec(ParseToml(kBase + sweep), "sweep.toml");
+}
 
 std::string ErrorOf(const std::string& sweep) {
   try {
@@ -167,7 +169,8 @@ log = { start = 2, stop = 16, count = 4 }
 )";
   const SweepSpec spec = ParseSweepSpec(ParseToml(base), "sweep.toml");
   const int64_t expected[] = {2, 4, 8, 16};
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(std::get<int64_t>(spec.parameters[0].values[i]), expected[i]);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(std::get<int64_t>(spec.parameters[0].values[i]), expected[i]);
 }
 
 TEST(SweepSpec, ValuesMustMatchTheKeyType) {

@@ -1,13 +1,12 @@
 #pragma once
 // Helpers shared by the batch tests: temporary folders and parsing TOML text.
+#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <toml++/toml.h>
 
 namespace shoal::batch::testing {
 

@@ -52,8 +52,12 @@ TEST(TomlPath, AddressesArrayOfTablesEntriesByName) {
 
 TEST(TomlPath, VectorComponentsAreXYZOrIndices) {
   const toml::table scene = ParseToml(kScene);
-  EXPECT_DOUBLE_EQ(*NodeAtPath(scene, ResolveTomlPath(scene, "auv.A2.position.y", kWhere))->value<double>(), -0.1);
-  EXPECT_DOUBLE_EQ(*NodeAtPath(scene, ResolveTomlPath(scene, "auv.1.position.2", kWhere))->value<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(
+      *NodeAtPath(scene, ResolveTomlPath(scene, "auv.A2.position.y", kWhere))->value<double>(),
+      -0.1);
+  EXPECT_DOUBLE_EQ(
+      *NodeAtPath(scene, ResolveTomlPath(scene, "auv.1.position.2", kWhere))->value<double>(),
+      0.05);
 }
 
 TEST(TomlPath, TypoNamesLocationAndSuggestsNearestKey) {

@@ -322,5 +322,26 @@ current = { frequency = 140.0, amplitude = 0.5, rms_window = 0.05, sample_rate =
   EXPECT_GT(std::abs(z1 - t.self_R[0]), 1e-6 * z1);
 }
 
+TEST(Simulation, SummaryReportsPeriodTwoAndTheUncoupledRatio) {
+  // k2 = 0: the devices ignore the water, so x follows the bare map, whose 2-cycle at
+  // alpha = 3.1 is x = y - (a - 1)/a with y the logistic 2-cycle (a + 1 -+ sqrt((a+1)(a-3)))/2a.
+  const RunResult r = RunText(TwoDeviceScene("", "k2 = 0.0"));
+  ASSERT_EQ(r.status, RunStatus::kComplete) << r.message;
+  const RunSummary s = Summarise(r);
+  const double a = 3.1, disc = std::sqrt((a + 1) * (a - 3));
+  const double x_hi = (a + 1 + disc) / (2 * a) - (a - 1) / a;
+  const double x_lo = (a + 1 - disc) / (2 * a) - (a - 1) / a;
+  ASSERT_TRUE(s.devices[0].period.has_value());
+  EXPECT_EQ(*s.devices[0].period, 2);
+  ASSERT_TRUE(s.devices[0].ratio.has_value());
+  EXPECT_NEAR(*s.devices[0].ratio, x_hi / x_lo, 1e-9);  // converged within 150 ticks
+  EXPECT_NEAR(s.devices[0].x_max, x_hi, 1e-9);
+  EXPECT_EQ(s.devices[0].mirror_verdict, "period-2");
+  // Both devices run the same bare orbit from the same x0 (on different clocks): aligned by
+  // tick index they agree from the first tick, one cluster.
+  EXPECT_TRUE(s.sync.synchronised);
+  EXPECT_EQ(s.sync.clusters, 1);
+}
+
 }  // namespace
 }  // namespace shoal::engine

@@ -14,6 +14,7 @@ set(SHOAL_FIELD_TEST_SOURCES
   smooth_motion_test.cc
   bad_geometry_test.cc
   vti_writer_test.cc
+  self_resistance_2d_test.cc
   internal/neumann_box_green_test.cc
   internal/neumann_box_green.cc
 )

@@ -1,10 +1,10 @@
 #include "tools/batch/batch_plan.h"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <fstream>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
@@ -36,7 +36,8 @@ std::string PointLabel(const SweepSpec& spec, const SweepPoint& point) {
     label += fmt::format("{} {} = {}", p ? "," : ":", spec.parameters[p].path.text,
                          FormatSweepValue(point.values[p]));
   }
-  if (point.seed) label += fmt::format("{} seed = {}", spec.parameters.empty() ? ":" : ",", *point.seed);
+  if (point.seed)
+    label += fmt::format("{} seed = {}", spec.parameters.empty() ? ":" : ",", *point.seed);
   return label;
 }
 
@@ -55,8 +56,10 @@ size_t BatchPlan::Position(size_t index) const {
   return position;
 }
 
-BatchPlan PlanBatch(const std::filesystem::path& sweep_file, const std::filesystem::path& results_dir,
-                    const Shard& shard, const SceneValidator& validate) {
+BatchPlan PlanBatch(const std::filesystem::path& sweep_file,
+                    const std::filesystem::path& results_dir,
+                    const Shard& shard,
+                    const SceneValidator& validate) {
   const toml::table scene = ParseSceneFile(sweep_file);
   const SweepSpec spec = ParseSweepSpec(scene, sweep_file.string());
   const std::vector<SweepPoint> points = ExpandSweep(spec);
@@ -88,8 +91,8 @@ BatchPlan PlanBatch(const std::filesystem::path& sweep_file, const std::filesyst
       } catch (const InputError& e) {
         const SourceLocation where = spec.parameters.empty() ? SourceLocation{spec.file, 0, 0}
                                                              : spec.parameters.front().where;
-        throw InputError(where, fmt::format("{} gives an invalid scene: {}", PointLabel(spec, point),
-                                            e.what()));
+        throw InputError(
+            where, fmt::format("{} gives an invalid scene: {}", PointLabel(spec, point), e.what()));
       }
     }
     RunRecord record;
@@ -120,8 +123,8 @@ BatchPlan PlanBatch(const std::filesystem::path& sweep_file, const std::filesyst
       if (previous) {
         // Unfinished (running = the batch died, interrupted, failed): keep what it says until
         // it runs again.
-        record.status = previous->status == RunStatus::kRunning ? RunStatus::kInterrupted
-                                                                 : previous->status;
+        record.status =
+            previous->status == RunStatus::kRunning ? RunStatus::kInterrupted : previous->status;
         record.exit_code = previous->exit_code;
         record.signal = previous->signal;
         record.error = previous->error;

@@ -21,10 +21,10 @@ using SceneValidator = std::function<void(const std::string& text, const std::st
 
 /// The runs of one batch invocation.
 struct BatchPlan {
-  std::filesystem::path results_dir;        ///< absolute
-  Manifest manifest;                        ///< header and this shard's runs, by index
-  std::vector<std::string> scene_texts;     ///< parallel to manifest.runs
-  std::vector<size_t> todo;                 ///< positions in manifest.runs still to run
+  std::filesystem::path results_dir;              ///< absolute
+  Manifest manifest;                              ///< header and this shard's runs, by index
+  std::vector<std::string> scene_texts;           ///< parallel to manifest.runs
+  std::vector<size_t> todo;                       ///< positions in manifest.runs still to run
   std::vector<std::filesystem::path> stale_dirs;  ///< older folders of these indices (other hash)
 
   /// The job for manifest.runs[position].
@@ -37,8 +37,10 @@ struct BatchPlan {
 /// runs of `shard`, runs `validate` on each of their scenes, and looks in `results_dir` for
 /// runs already finished. Throws InputError (TOML syntax with file:line:col, bad [sweep],
 /// invalid point scene) before anything is written.
-BatchPlan PlanBatch(const std::filesystem::path& sweep_file, const std::filesystem::path& results_dir,
-                    const Shard& shard, const SceneValidator& validate);
+BatchPlan PlanBatch(const std::filesystem::path& sweep_file,
+                    const std::filesystem::path& results_dir,
+                    const Shard& shard,
+                    const SceneValidator& validate);
 
 /// Writes manifest.json and results.csv of `plan` atomically.
 void WriteBatchOutputs(const BatchPlan& plan);

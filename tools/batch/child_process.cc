@@ -1,6 +1,7 @@
 #include "tools/batch/child_process.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -9,7 +10,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <fmt/format.h>
 #include <thread>
 
 #include "common/error.h"
@@ -75,7 +75,8 @@ ChildProcess ChildProcess::Start(const std::vector<std::string>& argv,
   if (pid < 0) {
     ::close(out_fd);
     ::close(err_fd);
-    throw InputError(fmt::format("cannot start '{}': fork failed: {}", argv[0], std::strerror(errno)));
+    throw InputError(
+        fmt::format("cannot start '{}': fork failed: {}", argv[0], std::strerror(errno)));
   }
   if (pid == 0) {
     ::setpgid(0, 0);
@@ -120,7 +121,8 @@ void ChildProcess::Signal(int signal) const {
 ChildExit ChildProcess::Terminate(double grace_seconds) {
   if (Poll()) return *exit_;
   Signal(SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_seconds);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(grace_seconds);
   while (std::chrono::steady_clock::now() < deadline) {
     if (Poll()) return *exit_;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

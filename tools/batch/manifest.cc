@@ -1,7 +1,8 @@
 #include "tools/batch/manifest.h"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -37,7 +38,8 @@ Manifest ManifestFromText(const std::string& text, const std::string& where) {
     throw InputError(fmt::format("{}: not valid JSON: {}", where, e.what()));
   }
   if (!json.is_object() || json.value("format", 0) != kManifestFormat) {
-    throw InputError(fmt::format("{}: not a shoal batch manifest (format {})", where, kManifestFormat));
+    throw InputError(
+        fmt::format("{}: not a shoal batch manifest (format {})", where, kManifestFormat));
   }
   Manifest m;
   try {
@@ -63,7 +65,8 @@ Manifest ManifestFromText(const std::string& text, const std::string& where) {
 Manifest ReadManifest(const std::filesystem::path& results_dir) {
   const std::filesystem::path path = results_dir / kManifestFile;
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot read (not a batch result folder?)", path.string()));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot read (not a batch result folder?)", path.string()));
   std::stringstream text;
   text << in.rdbuf();
   return ManifestFromText(text.str(), path.string());

@@ -1,6 +1,7 @@
 #include "tools/batch/merge.h"
 
 #include <fmt/format.h>
+
 #include <map>
 
 #include "common/atomic_file.h"
@@ -18,7 +19,8 @@ bool SamePath(const std::filesystem::path& a, const std::filesystem::path& b) {
 
 }  // namespace
 
-Manifest MergeResults(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out) {
+Manifest MergeResults(const std::vector<std::filesystem::path>& inputs,
+                      const std::filesystem::path& out) {
   if (inputs.empty()) throw InputError(SourceLocation{"--merge", 0, 0}, "no result folders given");
   std::vector<Manifest> manifests;
   for (const auto& input : inputs) manifests.push_back(ReadManifest(input));
@@ -27,10 +29,11 @@ Manifest MergeResults(const std::vector<std::filesystem::path>& inputs, const st
     const Manifest& m = manifests[i];
     if (m.sweep_id != first.sweep_id || m.num_points != first.num_points ||
         m.parameters != first.parameters) {
-      throw InputError(SourceLocation{"--merge", 0, 0},
-                       fmt::format("{} and {} hold different sweeps (sweep id {} vs {}); merge only "
-                                   "shards of one sweep file",
-                                   inputs[0].string(), inputs[i].string(), first.sweep_id, m.sweep_id));
+      throw InputError(
+          SourceLocation{"--merge", 0, 0},
+          fmt::format("{} and {} hold different sweeps (sweep id {} vs {}); merge only "
+                      "shards of one sweep file",
+                      inputs[0].string(), inputs[i].string(), first.sweep_id, m.sweep_id));
     }
   }
 
@@ -39,8 +42,9 @@ Manifest MergeResults(const std::vector<std::filesystem::path>& inputs, const st
   for (size_t i = 0; i < manifests.size(); ++i) {
     for (const RunRecord& r : manifests[i].runs) {
       if (r.index >= first.num_points) {
-        throw InputError(SourceLocation{(inputs[i] / "manifest.json").string(), 0, 0},
-                         fmt::format("run index {} is outside the sweep's {} runs", r.index, first.num_points));
+        throw InputError(
+            SourceLocation{(inputs[i] / "manifest.json").string(), 0, 0},
+            fmt::format("run index {} is outside the sweep's {} runs", r.index, first.num_points));
       }
       auto it = chosen.find(r.index);
       if (it == chosen.end() ||
@@ -57,10 +61,11 @@ Manifest MergeResults(const std::vector<std::filesystem::path>& inputs, const st
       if (count < 10) missing += fmt::format("{}{}", count ? ", " : "", index);
       ++count;
     }
-    throw InputError(SourceLocation{"--merge", 0, 0},
-                     fmt::format("{} of the sweep's {} runs are in none of the folders (runs {}{}); "
-                                 "give every shard's folder",
-                                 count, first.num_points, missing, count > 10 ? ", ..." : ""));
+    throw InputError(
+        SourceLocation{"--merge", 0, 0},
+        fmt::format("{} of the sweep's {} runs are in none of the folders (runs {}{}); "
+                    "give every shard's folder",
+                    count, first.num_points, missing, count > 10 ? ", ..." : ""));
   }
 
   Manifest merged = first;

@@ -14,6 +14,7 @@ namespace shoal::batch {
 /// out/runs/. When an index appears in several inputs the complete one wins. Throws InputError
 /// when an input is not a batch folder, the inputs come from different sweeps, or runs are
 /// missing (listing them), before anything is written. Returns the merged manifest.
-Manifest MergeResults(const std::vector<std::filesystem::path>& inputs, const std::filesystem::path& out);
+Manifest MergeResults(const std::vector<std::filesystem::path>& inputs,
+                      const std::filesystem::path& out);
 
 }  // namespace shoal::batch

@@ -1,8 +1,9 @@
 #include "tools/batch/progress.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 namespace shoal::batch {
 
@@ -14,8 +15,12 @@ std::string FormatDuration(double seconds) {
 }
 
 Progress::Progress(size_t total, size_t skipped, bool bar, std::FILE* out)
-    : total_(total), skipped_(skipped), bar_(bar), out_(out),
-      start_(std::chrono::steady_clock::now()), last_draw_(start_) {
+    : total_(total),
+      skipped_(skipped),
+      bar_(bar),
+      out_(out),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {
   fmt::print(out_, "batch: {} runs to do{}\n", total_,
              skipped_ ? fmt::format(", {} already finished (skipped)", skipped_) : "");
   std::fflush(out_);
@@ -27,11 +32,13 @@ void Progress::RunFinished(const RunRecord& record) {
   if (!ok) ++failed_;
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double eta = done_ ? elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_) : 0.0;
+  const double eta =
+      done_ ? elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_) : 0.0;
   if (bar_) {
     if (!ok) {
       const std::string first_line = record.error.substr(0, record.error.find('\n'));
-      fmt::print(out_, "\r\033[K  run {} {}: {}\n", record.index, ToString(record.status), first_line);
+      fmt::print(out_, "\r\033[K  run {} {}: {}\n", record.index, ToString(record.status),
+                 first_line);
     }
     Draw(0, true);
     return;
@@ -54,9 +61,9 @@ void Progress::Draw(size_t running, bool force) {
   const double fraction = total_ ? static_cast<double>(done_) / static_cast<double>(total_) : 1.0;
   const int filled = static_cast<int>(fraction * kWidth);
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const std::string eta =
-      done_ ? FormatDuration(elapsed / static_cast<double>(done_) * static_cast<double>(total_ - done_))
-            : "?";
+  const std::string eta = done_ ? FormatDuration(elapsed / static_cast<double>(done_) *
+                                                 static_cast<double>(total_ - done_))
+                                : "?";
   fmt::print(out_, "\r\033[K[{}{}] {}/{} {:3.0f}%{}{} elapsed {} ETA {}", std::string(filled, '#'),
              std::string(kWidth - filled, '.'), done_, total_, 100.0 * fraction,
              running ? fmt::format(" running {}", running) : "",

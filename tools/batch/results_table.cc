@@ -28,7 +28,8 @@ bool IsNamedObjectArray(const nlohmann::ordered_json& v) {
   return true;
 }
 
-void Flatten(const nlohmann::ordered_json& v, const std::string& prefix,
+void Flatten(const nlohmann::ordered_json& v,
+             const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>& out) {
   auto join = [&](const std::string& key) { return prefix.empty() ? key : prefix + "." + key; };
   if (v.is_object()) {
@@ -64,7 +65,8 @@ std::string CsvField(const std::string& text) {
 }  // namespace
 
 bool IsWallClockKey(const std::string& key) {
-  static const char* const kExact[] = {"timings", "timing", "performance", "host", "hostname", "date"};
+  static const char* const kExact[] = {"timings", "timing",   "performance",
+                                       "host",    "hostname", "date"};
   for (const char* k : kExact) {
     if (key == k) return true;
   }
@@ -73,7 +75,8 @@ bool IsWallClockKey(const std::string& key) {
          (k.size() > 8 && k.substr(k.size() - 8) == "_seconds");
 }
 
-std::vector<std::pair<std::string, std::string>> FlattenSummary(const nlohmann::ordered_json& summary) {
+std::vector<std::pair<std::string, std::string>> FlattenSummary(
+    const nlohmann::ordered_json& summary) {
   std::vector<std::pair<std::string, std::string>> out;
   if (!summary.is_object()) return out;
   for (const auto& [key, child] : summary.items()) {
@@ -158,7 +161,8 @@ ResultsTable BuildResultsTable(const Manifest& manifest, const std::filesystem::
     const RunRecord& run = manifest.runs[r];
     std::vector<std::string> row(table.columns.size());
     row[0] = std::to_string(run.index);
-    for (size_t p = 0; p < manifest.parameters.size() && p < run.values.size(); ++p) row[1 + p] = run.values[p];
+    for (size_t p = 0; p < manifest.parameters.size() && p < run.values.size(); ++p)
+      row[1 + p] = run.values[p];
     size_t c = 1 + manifest.parameters.size();
     row[c++] = std::to_string(run.replicate);
     row[c++] = run.seed ? std::to_string(*run.seed) : "";

@@ -3,15 +3,15 @@
 /// the run's summary.json metrics flattened into columns ("D1.period", "D1.ratio", ...).
 ///
 /// Wall-clock data (keys named timings, timing, performance, host, hostname, date, seconds,
-/// ending in "_seconds", or containing "wall") is left out, so the table is bitwise identical whatever the order of
-/// the runs, the number of jobs or of machines; those keys stay in each run's summary.json.
+/// ending in "_seconds", or containing "wall") is left out, so the table is bitwise identical
+/// whatever the order of the runs, the number of jobs or of machines; those keys stay in each run's
+/// summary.json.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "tools/batch/manifest.h"
 
@@ -22,7 +22,8 @@ namespace shoal::batch {
 /// objects with a "name") contributes "<name>.<key>", other arrays of named objects use the
 /// name, arrays otherwise use the index. The top-level "status" and wall-clock keys are left
 /// out. Reals use the shortest round-trip text.
-std::vector<std::pair<std::string, std::string>> FlattenSummary(const nlohmann::ordered_json& summary);
+std::vector<std::pair<std::string, std::string>> FlattenSummary(
+    const nlohmann::ordered_json& summary);
 
 /// True for keys whose values depend on the machine or the schedule (see the file comment).
 bool IsWallClockKey(const std::string& key);

@@ -1,8 +1,9 @@
 #include "tools/batch/run_pool.h"
 
+#include <fmt/format.h>
+
 #include <csignal>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -36,7 +37,9 @@ std::string FileTail(const std::filesystem::path& path, size_t max_bytes) {
   return text;
 }
 
-RunRecord ClassifyRun(RunRecord record, const ChildExit& exit, const std::filesystem::path& dir,
+RunRecord ClassifyRun(RunRecord record,
+                      const ChildExit& exit,
+                      const std::filesystem::path& dir,
                       size_t stderr_tail_bytes) {
   record.exit_code = exit.exit_code;
   record.signal = exit.signal;
@@ -49,7 +52,8 @@ RunRecord ClassifyRun(RunRecord record, const ChildExit& exit, const std::filesy
   }
   if (exit.exit_code != 0) {
     record.status = RunStatus::kFailed;
-    record.error = tail.empty() ? fmt::format("shoal run exited with code {}", exit.exit_code) : tail;
+    record.error =
+        tail.empty() ? fmt::format("shoal run exited with code {}", exit.exit_code) : tail;
     return record;
   }
   std::ifstream in(dir / kSummaryFile, std::ios::binary);
@@ -122,7 +126,8 @@ void RunPool::Start(RunJob job) {
     if (!std::getenv("OMP_NUM_THREADS")) {
       env.push_back(fmt::format("OMP_NUM_THREADS={}", config_.threads_per_run));
     }
-    ChildProcess child = ChildProcess::Start(argv, job.dir, job.dir / "stdout.txt", job.dir / "stderr.txt", env);
+    ChildProcess child =
+        ChildProcess::Start(argv, job.dir, job.dir / "stdout.txt", job.dir / "stderr.txt", env);
     running_.push_back(Active{std::move(job), std::move(child), std::chrono::steady_clock::now()});
   } catch (const std::exception& e) {
     record.status = RunStatus::kFailed;

@@ -38,7 +38,9 @@ struct RunJob {
 
 /// Outcome of a run from its exit status and its folder (summary.json status, stderr tail).
 /// Exposed for tests.
-RunRecord ClassifyRun(RunRecord record, const ChildExit& exit, const std::filesystem::path& dir,
+RunRecord ClassifyRun(RunRecord record,
+                      const ChildExit& exit,
+                      const std::filesystem::path& dir,
                       size_t stderr_tail_bytes);
 
 /// The last `max_bytes` of `path`, starting at a line boundary when it was cut; "" if missing.

@@ -1,6 +1,7 @@
 #include "tools/batch/run_record.h"
 
 #include <fmt/format.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -26,12 +27,18 @@ T Field(const nlohmann::ordered_json& json, const char* key, const std::string& 
 
 const char* ToString(RunStatus status) {
   switch (status) {
-    case RunStatus::kPending: return "pending";
-    case RunStatus::kRunning: return "running";
-    case RunStatus::kComplete: return "complete";
-    case RunStatus::kIncomplete: return "incomplete";
-    case RunStatus::kFailed: return "failed";
-    case RunStatus::kInterrupted: return "interrupted";
+    case RunStatus::kPending:
+      return "pending";
+    case RunStatus::kRunning:
+      return "running";
+    case RunStatus::kComplete:
+      return "complete";
+    case RunStatus::kIncomplete:
+      return "incomplete";
+    case RunStatus::kFailed:
+      return "failed";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "?";
 }
@@ -68,7 +75,8 @@ RunRecord RunRecordFromJson(const nlohmann::ordered_json& json, const std::strin
   r.scene_hash = Field<std::string>(json, "scene_hash", where);
   r.values = Field<std::vector<std::string>>(json, "values", where);
   r.replicate = Field<int>(json, "replicate", where);
-  if (json.contains("seed") && !json.at("seed").is_null()) r.seed = Field<int64_t>(json, "seed", where);
+  if (json.contains("seed") && !json.at("seed").is_null())
+    r.seed = Field<int64_t>(json, "seed", where);
   const std::string status = Field<std::string>(json, "status", where);
   const auto parsed = ParseRunStatus(status);
   if (!parsed) throw InputError(fmt::format("{}: unknown run status '{}'", where, status));

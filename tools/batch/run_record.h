@@ -7,11 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace shoal::batch {
 
@@ -37,12 +36,12 @@ struct RunRecord {
   std::string scene_hash;           ///< HexDigest(Fnv1a64(scene.toml bytes))
   std::vector<std::string> values;  ///< swept values, FormatSweepValue text, parameter order
   int replicate = 0;
-  std::optional<int64_t> seed;      ///< the run's seed, when the scene has a seed key
+  std::optional<int64_t> seed;  ///< the run's seed, when the scene has a seed key
   RunStatus status = RunStatus::kPending;
-  int exit_code = 0;                ///< of `shoal run`; -1 when it died from a signal
-  int signal = 0;                   ///< the signal that ended it, 0 if none
-  std::string error;                ///< tail of stderr (failed runs) or why it is not complete
-  double wall_time = 0.0;           ///< [s] time the run took (not part of results.csv)
+  int exit_code = 0;       ///< of `shoal run`; -1 when it died from a signal
+  int signal = 0;          ///< the signal that ended it, 0 if none
+  std::string error;       ///< tail of stderr (failed runs) or why it is not complete
+  double wall_time = 0.0;  ///< [s] time the run took (not part of results.csv)
 };
 
 /// JSON form (run.json, manifest entries).

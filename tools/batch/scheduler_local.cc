@@ -21,7 +21,9 @@ BatchOutcome CountOutcome(const BatchPlan& plan, int interrupt_signal) {
   return outcome;
 }
 
-BatchOutcome RunBatchLocal(BatchPlan& plan, RunPool& pool, Progress& progress,
+BatchOutcome RunBatchLocal(BatchPlan& plan,
+                           RunPool& pool,
+                           Progress& progress,
                            double manifest_interval) {
   for (const auto& dir : plan.stale_dirs) std::filesystem::remove_all(dir);
   WriteBatchOutputs(plan);  // the folder says what is pending before anything runs

@@ -10,9 +10,9 @@ namespace shoal::batch {
 
 /// How a batch ended.
 struct BatchOutcome {
-  size_t complete = 0;      ///< runs of the plan now complete (including earlier sessions)
-  size_t not_complete = 0;  ///< failed, incomplete, interrupted or never started
-  int interrupt_signal = 0; ///< the signal that stopped the batch, 0 if none
+  size_t complete = 0;       ///< runs of the plan now complete (including earlier sessions)
+  size_t not_complete = 0;   ///< failed, incomplete, interrupted or never started
+  int interrupt_signal = 0;  ///< the signal that stopped the batch, 0 if none
 };
 
 /// Exit code of `shoal batch` for an outcome: 0 all complete, 1 some runs not complete,
@@ -26,7 +26,9 @@ BatchOutcome CountOutcome(const BatchPlan& plan, int interrupt_signal);
 /// rewriting manifest.json at most once per `manifest_interval` seconds and at the end, when
 /// results.csv is written too. Stops early (interrupting the running runs) when
 /// PendingInterrupt() becomes non-zero.
-BatchOutcome RunBatchLocal(BatchPlan& plan, RunPool& pool, Progress& progress,
+BatchOutcome RunBatchLocal(BatchPlan& plan,
+                           RunPool& pool,
+                           Progress& progress,
                            double manifest_interval = 1.0);
 
 }  // namespace shoal::batch

@@ -2,17 +2,17 @@
 
 // The C API only: the deprecated C++ bindings do not compile cleanly with -Wextra.
 #define OMPI_SKIP_MPICXX 1
+#include <fmt/format.h>
 #include <mpi.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <fmt/format.h>
 #include <map>
 #include <memory>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "common/error.h"
@@ -58,14 +58,17 @@ RunJob DecodeJob(const std::string& text) {
 }
 
 // Rank 0: plans, hands out runs, runs its own share, collects results.
-BatchOutcome Master(MpiSession& session, BatchPlan& plan, RunPool& pool, Progress& progress,
+BatchOutcome Master(MpiSession& session,
+                    BatchPlan& plan,
+                    RunPool& pool,
+                    Progress& progress,
                     double manifest_interval) {
   for (const auto& dir : plan.stale_dirs) std::filesystem::remove_all(dir);
   WriteBatchOutputs(plan);
   const int workers = session.size() - 1;
-  std::vector<int> slots(session.size(), -1);        // -1: not heard from yet
+  std::vector<int> slots(session.size(), -1);  // -1: not heard from yet
   std::vector<long> requests(session.size(), 0), results(session.size(), 0);
-  std::map<size_t, int> outstanding;                 // run index -> worker executing it
+  std::map<size_t, int> outstanding;  // run index -> worker executing it
   auto last_write = std::chrono::steady_clock::now();
   bool dirty = false;
   auto record = [&](const RunRecord& r) {
@@ -209,10 +212,12 @@ int MpiSession::local_size() const {
   }
 }
 
-BatchOutcome RunBatchMpi(MpiSession& session, const std::function<BatchPlan()>& plan_batch,
-                         RunPool& pool,
-                         const std::function<std::unique_ptr<Progress>(size_t, size_t)>& make_progress,
-                         double manifest_interval) {
+BatchOutcome RunBatchMpi(
+    MpiSession& session,
+    const std::function<BatchPlan()>& plan_batch,
+    RunPool& pool,
+    const std::function<std::unique_ptr<Progress>(size_t, size_t)>& make_progress,
+    double manifest_interval) {
   // Rank 0 plans; the others learn whether that worked before they ask for work.
   int planned = 0;
   std::optional<BatchPlan> plan;

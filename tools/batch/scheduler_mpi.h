@@ -43,9 +43,11 @@ class MpiSession {
 /// then reports as exit code 2 after rank 0 rethrows it). `make_progress` builds rank 0's
 /// reporter for (runs to do, runs skipped). Returns the outcome on rank 0; other ranks return
 /// their own (interrupt_signal set if they were stopped).
-BatchOutcome RunBatchMpi(MpiSession& session, const std::function<BatchPlan()>& plan_batch,
-                         RunPool& pool,
-                         const std::function<std::unique_ptr<Progress>(size_t, size_t)>& make_progress,
-                         double manifest_interval = 1.0);
+BatchOutcome RunBatchMpi(
+    MpiSession& session,
+    const std::function<BatchPlan()>& plan_batch,
+    RunPool& pool,
+    const std::function<std::unique_ptr<Progress>(size_t, size_t)>& make_progress,
+    double manifest_interval = 1.0);
 
 }  // namespace shoal::batch

@@ -1,8 +1,9 @@
 #include "tools/batch/shard.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cstdlib>
-#include <fmt/format.h>
 
 #include "common/error.h"
 
@@ -48,12 +49,15 @@ Shard ParseShard(const std::string& text, const EnvLookup& env) {
                                           text));
     }
     const auto id = ParseLong(*id_text);
-    if (!id) throw InputError(where, fmt::format("SLURM_ARRAY_TASK_ID = '{}' is not an integer", *id_text));
+    if (!id)
+      throw InputError(where,
+                       fmt::format("SLURM_ARRAY_TASK_ID = '{}' is not an integer", *id_text));
     long min = 0;
     if (const auto min_text = env("SLURM_ARRAY_TASK_MIN")) {
       const auto parsed = ParseLong(*min_text);
       if (!parsed) {
-        throw InputError(where, fmt::format("SLURM_ARRAY_TASK_MIN = '{}' is not an integer", *min_text));
+        throw InputError(where,
+                         fmt::format("SLURM_ARRAY_TASK_MIN = '{}' is not an integer", *min_text));
       }
       min = *parsed;
     }
@@ -66,7 +70,8 @@ Shard ParseShard(const std::string& text, const EnvLookup& env) {
   } else {
     const auto parsed = ParseLong(k_text);
     if (!parsed || *parsed < 0 || *parsed >= *n) {
-      throw InputError(where, fmt::format("'{}': K must be an integer in [0, {}] (or auto)", text, *n - 1));
+      throw InputError(
+          where, fmt::format("'{}': K must be an integer in [0, {}] (or auto)", text, *n - 1));
     }
     k = *parsed;
   }

@@ -15,7 +15,9 @@ struct Shard {
   int k = 0;
   int n = 1;
   /// True when run `index` belongs to this shard.
-  bool Contains(size_t index) const { return index % static_cast<size_t>(n) == static_cast<size_t>(k); }
+  bool Contains(size_t index) const {
+    return index % static_cast<size_t>(n) == static_cast<size_t>(k);
+  }
   /// "K/N".
   std::string ToString() const;
 };

@@ -1,8 +1,9 @@
 #include "tools/batch/sweep_curve.h"
 
+#include <fmt/format.h>
+
 #include <charconv>
 #include <cmath>
-#include <fmt/format.h>
 #include <map>
 
 #include "tools/batch/sweep_value.h"
@@ -17,19 +18,24 @@ bool ParseFinite(const std::string& text, double& value) {
   return r.ec == std::errc() && r.ptr == text.data() + text.size() && std::isfinite(value);
 }
 
-int RequireColumn(const ResultsTable& table, const std::string& name, const char* axis,
+int RequireColumn(const ResultsTable& table,
+                  const std::string& name,
+                  const char* axis,
                   const SourceLocation& where) {
   const int c = table.Column(name);
   if (c >= 0) return c;
   const std::string nearest = NearestName(name, table.columns);
-  throw InputError(where, fmt::format("sweep.plot.{} = '{}' is not a column of results.csv{}", axis,
-                                      name, nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
+  throw InputError(
+      where, fmt::format("sweep.plot.{} = '{}' is not a column of results.csv{}", axis, name,
+                         nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
 }
 
 }  // namespace
 
-std::vector<LabelledCurve> SweepCurves(const ResultsTable& table, const std::string& x,
-                                       const std::string& y, const std::vector<std::string>& group_by,
+std::vector<LabelledCurve> SweepCurves(const ResultsTable& table,
+                                       const std::string& x,
+                                       const std::string& y,
+                                       const std::vector<std::string>& group_by,
                                        const SourceLocation& where) {
   const int cx = RequireColumn(table, x, "x", where);
   const int cy = RequireColumn(table, y, "y", where);
@@ -73,7 +79,8 @@ std::vector<LabelledCurve> SweepCurves(const ResultsTable& table, const std::str
   return curves;
 }
 
-std::string CurveCsv(const std::vector<LabelledCurve>& curves, const std::string& x,
+std::string CurveCsv(const std::vector<LabelledCurve>& curves,
+                     const std::string& x,
                      const std::string& y) {
   std::string out = fmt::format("curve,{},{}.mean,{}.std,count\n", x, y, y);
   for (const LabelledCurve& c : curves) {

@@ -31,12 +31,15 @@ struct LabelledCurve {
 /// numeric column `x`, averaging the numeric column `y` (rows whose y is empty or not a finite
 /// number are left out). x values without any usable run are omitted. Throws InputError at
 /// `where` when a column does not exist (suggesting the nearest) or no run has a usable y.
-std::vector<LabelledCurve> SweepCurves(const ResultsTable& table, const std::string& x,
-                                       const std::string& y, const std::vector<std::string>& group_by,
+std::vector<LabelledCurve> SweepCurves(const ResultsTable& table,
+                                       const std::string& x,
+                                       const std::string& y,
+                                       const std::vector<std::string>& group_by,
                                        const SourceLocation& where);
 
 /// CSV of curves: header "curve,<x>,<y>.mean,<y>.std,count", one line per point.
-std::string CurveCsv(const std::vector<LabelledCurve>& curves, const std::string& x,
+std::string CurveCsv(const std::vector<LabelledCurve>& curves,
+                     const std::string& x,
                      const std::string& y);
 
 }  // namespace shoal::batch

@@ -8,8 +8,8 @@ namespace shoal::batch {
 
 int64_t RunSeed(const SweepSpec& spec, size_t combination, int replicate) {
   if (!spec.explicit_seeds.empty()) return spec.explicit_seeds.at(static_cast<size_t>(replicate));
-  const uint64_t seed = StreamSeed(spec.base_seed, {static_cast<uint64_t>(combination),
-                                                    static_cast<uint64_t>(replicate)});
+  const uint64_t seed = StreamSeed(
+      spec.base_seed, {static_cast<uint64_t>(combination), static_cast<uint64_t>(replicate)});
   return static_cast<int64_t>(seed >> 1);
 }
 
@@ -66,7 +66,8 @@ std::string PointScene(const toml::table& scene, const SweepSpec& spec, const Sw
       }
     }
     AssignAtPath(copy, *spec.seed_path, *point.seed);
-    header << (spec.parameters.empty() ? " " : ", ") << spec.seed_path->text << " = " << *point.seed;
+    header << (spec.parameters.empty() ? " " : ", ") << spec.seed_path->text << " = "
+           << *point.seed;
   }
   std::ostringstream out;
   out << header.str() << "\n\n" << toml::toml_formatter{copy} << "\n";

@@ -2,13 +2,13 @@
 /// From a validated sweep to its runs: the list of points (parameter values, replicate, seed)
 /// in index order, and the scene file each point runs.
 
+#include <toml++/toml.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "tools/batch/sweep_spec.h"
 

@@ -1,8 +1,9 @@
 #include "tools/batch/sweep_spec.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -20,8 +21,10 @@ std::string NodeText(const toml::node& node) {
 }
 
 // Rejects keys of `table` outside `allowed`, suggesting the nearest allowed one.
-void CheckKeys(const toml::table& table, const std::vector<std::string>& allowed,
-               const std::string& what, const std::string& file) {
+void CheckKeys(const toml::table& table,
+               const std::vector<std::string>& allowed,
+               const std::string& what,
+               const std::string& file) {
   for (const auto& [key, node] : table) {
     if (std::find(allowed.begin(), allowed.end(), key.str()) != allowed.end()) continue;
     const std::string nearest = NearestName(key.str(), allowed);
@@ -29,15 +32,18 @@ void CheckKeys(const toml::table& table, const std::vector<std::string>& allowed
     for (size_t i = 0; i < allowed.size(); ++i) list += (i ? ", " : "") + allowed[i];
     const SourceLocation where{file, static_cast<int>(key.source().begin.line),
                                static_cast<int>(key.source().begin.column)};
-    throw InputError(where.line > 0 ? where : LocationOf(node, file),
-                     fmt::format("{}: unknown key '{}'{}; allowed: {}", what, key.str(),
-                                 nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest),
-                                 list));
+    throw InputError(
+        where.line > 0 ? where : LocationOf(node, file),
+        fmt::format("{}: unknown key '{}'{}; allowed: {}", what, key.str(),
+                    nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest), list));
   }
 }
 
 // Reads an integer entry, requiring it to lie in [lo, hi].
-int64_t ReadInteger(const toml::node& node, const std::string& what, int64_t lo, int64_t hi,
+int64_t ReadInteger(const toml::node& node,
+                    const std::string& what,
+                    int64_t lo,
+                    int64_t hi,
                     const std::string& file) {
   const auto value = node.value_exact<int64_t>();
   if (!value) {
@@ -62,7 +68,9 @@ double ReadReal(const toml::node& node, const std::string& what, const std::stri
 }
 
 // Converts one value of a `values` list to the type of the swept key.
-SweepValue ConvertValue(const toml::node& node, toml::node_type target, const std::string& path,
+SweepValue ConvertValue(const toml::node& node,
+                        toml::node_type target,
+                        const std::string& path,
                         const std::string& file) {
   const SourceLocation where = LocationOf(node, file);
   switch (target) {
@@ -86,20 +94,25 @@ SweepValue ConvertValue(const toml::node& node, toml::node_type target, const st
       throw InputError(where, fmt::format("sweep path '{}' holds a string in the scene; value {} "
                                           "is not a string",
                                           path, NodeText(node)));
-    default: break;
+    default:
+      break;
   }
   SHOAL_CHECK(false) << "unexpected target type for " << path;
   return int64_t{0};
 }
 
 // Values of a `linear` or `log` range, converted to the target type.
-std::vector<SweepValue> ReadRange(const toml::node& range_node, bool log, const TomlPath& path,
+std::vector<SweepValue> ReadRange(const toml::node& range_node,
+                                  bool log,
+                                  const TomlPath& path,
                                   const std::string& file) {
-  const std::string what = fmt::format("sweep path '{}': {} range", path.text, log ? "log" : "linear");
+  const std::string what =
+      fmt::format("sweep path '{}': {} range", path.text, log ? "log" : "linear");
   const toml::table* range = range_node.as_table();
   if (!range) {
-    throw InputError(LocationOf(range_node, file),
-                     fmt::format("{} must be a table {{ start = ..., stop = ..., count = ... }}", what));
+    throw InputError(
+        LocationOf(range_node, file),
+        fmt::format("{} must be a table {{ start = ..., stop = ..., count = ... }}", what));
   }
   CheckKeys(*range, {"start", "stop", "count"}, what, file);
   for (const char* key : {"start", "stop", "count"}) {
@@ -114,16 +127,17 @@ std::vector<SweepValue> ReadRange(const toml::node& range_node, bool log, const 
   const int count = static_cast<int>(ReadInteger(*range->get("count"), what + " count", 1,
                                                  static_cast<int64_t>(kMaxSweepPoints), file));
   if (count == 1 && start != stop) {
-    throw InputError(LocationOf(*range->get("count"), file),
-                     fmt::format("{}: count = 1 but start != stop; use count >= 2 or a values list",
-                                 what));
+    throw InputError(
+        LocationOf(*range->get("count"), file),
+        fmt::format("{}: count = 1 but start != stop; use count >= 2 or a values list", what));
   }
   if (path.target_type != toml::node_type::integer &&
       path.target_type != toml::node_type::floating_point) {
-    throw InputError(LocationOf(range_node, file),
-                     fmt::format("{}: the key holds a {} in the scene; ranges need a numeric key "
-                                 "(use a values list)",
-                                 what, path.target_type == toml::node_type::string ? "string" : "boolean"));
+    throw InputError(
+        LocationOf(range_node, file),
+        fmt::format("{}: the key holds a {} in the scene; ranges need a numeric key "
+                    "(use a values list)",
+                    what, path.target_type == toml::node_type::string ? "string" : "boolean"));
   }
   if (log && (start <= 0.0 || stop <= 0.0)) {
     const toml::node& bad = start <= 0.0 ? start_node : stop_node;
@@ -131,7 +145,8 @@ std::vector<SweepValue> ReadRange(const toml::node& range_node, bool log, const 
                      fmt::format("{}: start = {}, stop = {}; both must be > 0", what,
                                  FormatReal(start), FormatReal(stop)));
   }
-  const std::vector<double> reals = log ? LogRange(start, stop, count) : LinearRange(start, stop, count);
+  const std::vector<double> reals =
+      log ? LogRange(start, stop, count) : LinearRange(start, stop, count);
   std::vector<SweepValue> values;
   if (path.target_type == toml::node_type::floating_point) {
     values.assign(reals.begin(), reals.end());
@@ -148,9 +163,9 @@ std::vector<SweepValue> ReadRange(const toml::node& range_node, bool log, const 
                                    what, path.text, i, FormatReal(reals[i])));
     }
     if (std::fabs(rounded) > 9.0e15) {
-      throw InputError(LocationOf(range_node, file),
-                       fmt::format("{}: value {} is too large for an integer key", what,
-                                   FormatReal(reals[i])));
+      throw InputError(
+          LocationOf(range_node, file),
+          fmt::format("{}: value {} is too large for an integer key", what, FormatReal(reals[i])));
     }
     const auto v = static_cast<int64_t>(rounded);
     if (!values.empty() && std::get<int64_t>(values.back()) == v) {
@@ -164,7 +179,9 @@ std::vector<SweepValue> ReadRange(const toml::node& range_node, bool log, const 
   return values;
 }
 
-SweepParameter ReadParameter(const toml::node& node, size_t number, const toml::table& scene,
+SweepParameter ReadParameter(const toml::node& node,
+                             size_t number,
+                             const toml::table& scene,
                              const std::string& file) {
   const toml::table* table = node.as_table();
   const std::string what = fmt::format("[[sweep.parameter]] #{}", number + 1);
@@ -268,9 +285,9 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
     } else if (text == "zip") {
       spec.mode = SweepMode::kZip;
     } else {
-      throw InputError(LocationOf(*mode, file),
-                       fmt::format("sweep.mode = {}; must be \"product\" or \"zip\"",
-                                   NodeText(*mode)));
+      throw InputError(
+          LocationOf(*mode, file),
+          fmt::format("sweep.mode = {}; must be \"product\" or \"zip\"", NodeText(*mode)));
     }
   }
 
@@ -293,11 +310,11 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
   if (spec.mode == SweepMode::kZip) {
     for (const SweepParameter& p : spec.parameters) {
       if (p.values.size() != spec.parameters.front().values.size()) {
-        throw InputError(p.where,
-                         fmt::format("zip mode needs equal lengths: '{}' has {} values, '{}' has {}",
-                                     spec.parameters.front().path.text,
-                                     spec.parameters.front().values.size(), p.path.text,
-                                     p.values.size()));
+        throw InputError(
+            p.where,
+            fmt::format("zip mode needs equal lengths: '{}' has {} values, '{}' has {}",
+                        spec.parameters.front().path.text, spec.parameters.front().values.size(),
+                        p.path.text, p.values.size()));
       }
     }
   }
@@ -306,8 +323,9 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
   const toml::node* replicates = sweep->get("replicates");
   const toml::node* seeds = sweep->get("seeds");
   if (replicates && seeds) {
-    throw InputError(LocationOf(*seeds, file),
-                     "give either sweep.replicates (derived seeds) or sweep.seeds (explicit), not both");
+    throw InputError(
+        LocationOf(*seeds, file),
+        "give either sweep.replicates (derived seeds) or sweep.seeds (explicit), not both");
   }
   if (replicates) {
     spec.replicates = static_cast<int>(ReadInteger(*replicates, "sweep.replicates", 1,
@@ -316,11 +334,12 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
   if (seeds) {
     const toml::array* array = seeds->as_array();
     if (!array || array->empty()) {
-      throw InputError(LocationOf(*seeds, file), "sweep.seeds must be a non-empty array of integers");
+      throw InputError(LocationOf(*seeds, file),
+                       "sweep.seeds must be a non-empty array of integers");
     }
     for (const toml::node& s : *array) {
-      spec.explicit_seeds.push_back(ReadInteger(s, "sweep.seeds entry", 0,
-                                                std::numeric_limits<int64_t>::max(), file));
+      spec.explicit_seeds.push_back(
+          ReadInteger(s, "sweep.seeds entry", 0, std::numeric_limits<int64_t>::max(), file));
     }
     spec.replicates = static_cast<int>(spec.explicit_seeds.size());
   }
@@ -337,7 +356,8 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
     for (const std::string& key : {std::string("simulation"), std::string("seed")}) {
       path.steps.push_back(PathStep{false, key, 0});
     }
-    if (const toml::node* simulation = scene.get("simulation"); simulation && !simulation->is_table()) {
+    if (const toml::node* simulation = scene.get("simulation");
+        simulation && !simulation->is_table()) {
       throw InputError(LocationOf(*simulation, file), "simulation must be a table [simulation]");
     }
     if (const toml::node* existing = NodeAtPath(scene, path)) path.target_type = existing->type();
@@ -345,9 +365,9 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
   }
   if (spec.seed_path->target_type != toml::node_type::integer) {
     const toml::node* at = seed_path ? seed_path : NodeAtPath(scene, *spec.seed_path);
-    throw InputError(LocationOf(*at, file),
-                     fmt::format("seed key '{}' must hold an integer in the scene",
-                                 spec.seed_path->text));
+    throw InputError(
+        LocationOf(*at, file),
+        fmt::format("seed key '{}' must hold an integer in the scene", spec.seed_path->text));
   }
   for (const SweepParameter& p : spec.parameters) {
     if (p.path.text == spec.seed_path->text) {
@@ -366,7 +386,8 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
   // Plot request.
   if (const toml::node* plot_node = sweep->get("plot")) {
     const toml::table* plot = plot_node->as_table();
-    if (!plot) throw InputError(LocationOf(*plot_node, file), "sweep.plot must be a table [sweep.plot]");
+    if (!plot)
+      throw InputError(LocationOf(*plot_node, file), "sweep.plot must be a table [sweep.plot]");
     CheckKeys(*plot, {"x", "y"}, "[sweep.plot]", file);
     const toml::node* x = plot->get("x");
     const toml::node* y = plot->get("y");
@@ -379,21 +400,24 @@ SweepSpec ParseSweepSpec(const toml::table& scene, const std::string& file) {
     for (const SweepParameter& p : spec.parameters) swept.push_back(p.path.text);
     if (std::find(swept.begin(), swept.end(), request.x) == swept.end()) {
       const std::string nearest = NearestName(request.x, swept);
-      throw InputError(LocationOf(*x, file),
-                       fmt::format("sweep.plot.x = '{}' is not a swept path{}", request.x,
-                                   nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
+      throw InputError(
+          LocationOf(*x, file),
+          fmt::format("sweep.plot.x = '{}' is not a swept path{}", request.x,
+                      nearest.empty() ? "" : fmt::format(" (did you mean '{}'?)", nearest)));
     }
     spec.plot = request;
   }
 
   if (spec.parameters.empty() && spec.replicates == 1) {
-    throw InputError(LocationOf(*sweep_node, file),
-                     "[sweep] varies nothing: add [[sweep.parameter]] entries or sweep.replicates > 1");
+    throw InputError(
+        LocationOf(*sweep_node, file),
+        "[sweep] varies nothing: add [[sweep.parameter]] entries or sweep.replicates > 1");
   }
   // Guard against absurd sizes before multiplying further.
   long double total = spec.replicates;
   if (spec.mode == SweepMode::kProduct) {
-    for (const SweepParameter& p : spec.parameters) total *= static_cast<long double>(p.values.size());
+    for (const SweepParameter& p : spec.parameters)
+      total *= static_cast<long double>(p.values.size());
   } else if (!spec.parameters.empty()) {
     total *= static_cast<long double>(spec.parameters.front().values.size());
   }

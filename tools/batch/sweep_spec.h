@@ -28,13 +28,13 @@
 /// Everything is validated against the scene before any run starts; errors are InputError
 /// with the file:line:col of the offending entry.
 
+#include <toml++/toml.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "common/error.h"
 #include "tools/batch/sweep_value.h"
@@ -53,29 +53,29 @@ const char* ToString(SweepMode mode);
 
 /// One swept key and the values it takes, converted to the key's type in the scene.
 struct SweepParameter {
-  TomlPath path;                    ///< resolved against the base scene
-  std::vector<SweepValue> values;   ///< at least one
-  SourceLocation where;             ///< of the parameter's `path` entry
+  TomlPath path;                   ///< resolved against the base scene
+  std::vector<SweepValue> values;  ///< at least one
+  SourceLocation where;            ///< of the parameter's `path` entry
 };
 
 /// The optional `[sweep.plot]` request.
 struct SweepPlot {
-  std::string x;          ///< a swept path (validated)
-  std::string y;          ///< a metric column of results.csv (checked after the runs)
-  SourceLocation where;   ///< of the `y` entry
+  std::string x;         ///< a swept path (validated)
+  std::string y;         ///< a metric column of results.csv (checked after the runs)
+  SourceLocation where;  ///< of the `y` entry
 };
 
 /// A validated sweep.
 struct SweepSpec {
-  std::string file;                       ///< the scene file it came from
+  std::string file;  ///< the scene file it came from
   SweepMode mode = SweepMode::kProduct;
-  std::vector<SweepParameter> parameters; ///< in file order; may be empty (replicates only)
-  int replicates = 1;                     ///< runs per combination (>= 1)
-  std::vector<int64_t> explicit_seeds;    ///< if non-empty: replicate r runs with seed [r]
+  std::vector<SweepParameter> parameters;  ///< in file order; may be empty (replicates only)
+  int replicates = 1;                      ///< runs per combination (>= 1)
+  std::vector<int64_t> explicit_seeds;     ///< if non-empty: replicate r runs with seed [r]
   /// Key receiving each run's seed. Always set; the default `simulation.seed` may be absent
   /// from the scene (PointScene then creates it).
   std::optional<TomlPath> seed_path;
-  uint64_t base_seed = 0;                 ///< StreamSeed base when explicit_seeds is empty
+  uint64_t base_seed = 0;  ///< StreamSeed base when explicit_seeds is empty
   std::optional<SweepPlot> plot;
 
   /// Number of parameter combinations (product of lengths, or the common length for zip).

@@ -1,8 +1,9 @@
 #include "tools/batch/toml_path.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
-#include <fmt/format.h>
 
 namespace shoal::batch {
 namespace {
@@ -37,16 +38,26 @@ std::string DidYouMean(std::string_view name, const std::vector<std::string>& ca
 
 const char* TypeName(toml::node_type type) {
   switch (type) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a real number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    case toml::node_type::none: break;
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a real number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    case toml::node_type::none:
+      break;
   }
   return "nothing";
 }
@@ -58,8 +69,10 @@ bool ParseIndex(std::string_view text, size_t& index) {
 }
 
 // Resolves one segment inside an array: index, element name, or vector component.
-size_t ResolveInArray(const toml::array& array, const std::string& segment,
-                      const std::string& where_text, const std::string& prefix,
+size_t ResolveInArray(const toml::array& array,
+                      const std::string& segment,
+                      const std::string& where_text,
+                      const std::string& prefix,
                       const SourceLocation& where) {
   size_t index = 0;
   if (ParseIndex(segment, index)) {
@@ -81,10 +94,10 @@ size_t ResolveInArray(const toml::array& array, const std::string& segment,
   }
   if (matches.size() == 1) return matches[0];
   if (matches.size() > 1) {
-    throw InputError(where, fmt::format("{}: {} entries of '{}' are named '{}'; address one by "
-                                        "index ({}.{})",
-                                        where_text, matches.size(), prefix, segment, prefix,
-                                        matches[0]));
+    throw InputError(where,
+                     fmt::format("{}: {} entries of '{}' are named '{}'; address one by "
+                                 "index ({}.{})",
+                                 where_text, matches.size(), prefix, segment, prefix, matches[0]));
   }
   const bool numeric_vector =
       (array.size() == 2 || array.size() == 3) &&
@@ -95,9 +108,9 @@ size_t ResolveInArray(const toml::array& array, const std::string& segment,
       if (segment == kAxes[i]) return i;
     }
     std::vector<std::string> axes(kAxes, kAxes + array.size());
-    throw InputError(where, fmt::format("{}: '{}' is a vector of {} numbers; no component '{}'{}",
-                                        where_text, prefix, array.size(), segment,
-                                        DidYouMean(segment, axes)));
+    throw InputError(
+        where, fmt::format("{}: '{}' is a vector of {} numbers; no component '{}'{}", where_text,
+                           prefix, array.size(), segment, DidYouMean(segment, axes)));
   }
   if (names.empty()) {
     throw InputError(where, fmt::format("{}: '{}' is an array of {} entries without names; "
@@ -145,7 +158,8 @@ std::string NearestName(std::string_view name, const std::vector<std::string>& c
   return best;
 }
 
-TomlPath ResolveTomlPath(const toml::table& root, std::string_view dotted,
+TomlPath ResolveTomlPath(const toml::table& root,
+                         std::string_view dotted,
                          const SourceLocation& where) {
   TomlPath path;
   path.text = std::string(dotted);

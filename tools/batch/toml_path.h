@@ -10,12 +10,12 @@
 ///   the components `x`, `y`, `z`.
 /// The path must end on a scalar (integer, real, boolean or string) that exists in the scene.
 
+#include <toml++/toml.h>
+
 #include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <toml++/toml.h>
 
 #include "common/error.h"
 #include "tools/batch/sweep_value.h"
@@ -25,20 +25,21 @@ namespace shoal::batch {
 /// One resolved step: a key in a table, or an index in an array.
 struct PathStep {
   bool is_index = false;
-  std::string key;    ///< table key (when !is_index)
-  size_t index = 0;   ///< array index (when is_index)
+  std::string key;   ///< table key (when !is_index)
+  size_t index = 0;  ///< array index (when is_index)
 };
 
 /// A dotted path resolved against a scene: the steps from the root to a scalar.
 struct TomlPath {
-  std::string text;              ///< the path as the user wrote it
-  std::vector<PathStep> steps;   ///< one per segment
+  std::string text;                                     ///< the path as the user wrote it
+  std::vector<PathStep> steps;                          ///< one per segment
   toml::node_type target_type = toml::node_type::none;  ///< type of the scalar it names
 };
 
 /// Resolves `dotted` against `root`. Throws InputError at `where` naming the first segment that
 /// does not resolve, what exists there, and the nearest existing name ("did you mean ...").
-TomlPath ResolveTomlPath(const toml::table& root, std::string_view dotted,
+TomlPath ResolveTomlPath(const toml::table& root,
+                         std::string_view dotted,
                          const SourceLocation& where);
 
 /// The node `path` names in `root` (a table of the same shape as the one it was resolved

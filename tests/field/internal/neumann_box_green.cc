@@ -65,4 +65,25 @@ double NeumannBoxTransfer(const Eigen::Vector3d& size,
          NeumannBoxGreen(size, sigma, r_minus, e_minus);
 }
 
+double NeumannSheetGreen(const Eigen::Vector2d& size,
+                         double sigma,
+                         double depth,
+                         const Eigen::Vector3d& x,
+                         const Eigen::Vector3d& xs,
+                         int line_axis) {
+  int a = line_axis;
+  if (a < 0) a = std::abs(x[0] - xs[0]) >= std::abs(x[1] - xs[1]) ? 0 : 1;
+  const int b = 1 - a;
+  const double dist = std::abs(x[a] - xs[a]);
+  if (dist < 1e-6) throw std::invalid_argument("NeumannSheetGreen: points too close on line axis");
+  const double La = size[a], Lb = size[b];
+  double sum = (-std::max(x[a], xs[a]) + (x[a] * x[a] + xs[a] * xs[a]) / (2 * La) + La / 3) / Lb;
+  const int m_max = static_cast<int>(37.0 / dist * Lb / kPi) + 1;
+  for (int m = 1; m <= m_max; ++m) {
+    const double k = m * kPi / Lb;
+    sum += 2 * std::cos(k * x[b]) * std::cos(k * xs[b]) / Lb * Line1D(k, La, x[a], xs[a]);
+  }
+  return sum / (sigma * depth);
+}
+
 }  // namespace shoal::field::testing

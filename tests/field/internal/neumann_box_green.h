@@ -30,4 +30,15 @@ double NeumannBoxTransfer(const Eigen::Vector3d& size,
                           const Eigen::Vector3d& r_plus,
                           const Eigen::Vector3d& r_minus);
 
+/// The 2D analogue for a sheet [0, Lx] x [0, Ly] of depth `depth` (in-plane current only):
+/// -sigma depth lap G = delta - 1 / A, zero mean; a single cosine series along the other
+/// axis with the exact 1D Green's function along `line_axis` (0 or 1; -1 = largest
+/// separation). Only x, y of the points are used. [ohm] per ampere.
+double NeumannSheetGreen(const Eigen::Vector2d& size,
+                         double sigma,
+                         double depth,
+                         const Eigen::Vector3d& x,
+                         const Eigen::Vector3d& x_source,
+                         int line_axis = -1);
+
 }  // namespace shoal::field::testing
