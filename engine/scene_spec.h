@@ -253,7 +253,7 @@ struct ElectrodePairSpec {
 /// `k1` self-compensation strategy (paper Part 2).
 enum class CalibrationStrategy {
   kSingle,         ///< one k1 = mean(xi_w / xi_o)
-  kSign,           ///< k1^h for x > 0, k1^l for x < 0 (paper: 0.13 / 0.03)
+  kSign,           ///< k1^h for xi_o >= 0, k1^l for xi_o < 0 (paper: 0.13 / 0.03)
   kWorkingRegion,  ///< kSign, and x is clamped to `working_region` (paper strategy 1)
   kLookupTable,    ///< k1(x) tabulated over `table_bins` bins of x, linear (paper strategy 2)
 };
@@ -268,7 +268,8 @@ struct OscillatorSpec {
   /// signs unless k1_negative is given. [-10, 10]. Devices that only emit or only receive
   /// default to 0 (nothing to compensate).
   std::optional<double> k1;
-  /// k1 for x < 0 when k1 is a number (sign-dependent compensation). nullopt: = k1.
+  /// k1 for emitted xi_o < 0 when k1 is a number (sign-dependent compensation; k1 then
+  /// applies to xi_o >= 0). nullopt: = k1.
   std::optional<double> k1_negative;
   /// Added to k1 after calibration (or to the given k1): deliberately unbalances a device
   /// (paper Part 3, three devices in a line: "slightly unbalanced ... by varying k1"). [-10, 10]
