@@ -35,7 +35,7 @@ rate() { echo "scale=3; $runs / $1" | bc -l; }
 echo "## Batch runs"
 echo
 echo "\`shoal batch\` on tests/batch/data/small_sweep.toml ($runs runs of \`shoal run\`, each a child"
-echo "process, OMP_NUM_THREADS=1), from an empty result folder; $(nproc) cores shared with other work."
+echo "process, OMP_NUM_THREADS=1), from an empty result folder; $(getconf _NPROCESSORS_ONLN) cores shared with other work (mpirun adds its start-up time)."
 echo
 echo "| schedule | wall time | runs/s | speed-up |"
 echo "|---|---|---|---|"

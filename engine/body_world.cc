@@ -138,7 +138,7 @@ struct BodyWorld::Impl {
         const BodyState s = StateOf(e);
         Wrench w = HydroLoads(model.water, m.hydro, m.mass, s.pose.q_WB, s.v_W, s.w_W);
         w.force_W += ActuationForce(m.actuations, t_next - h, s.pose.q_WB, s.v_W);
-        w.torque_W += ActuationTorque(m.actuations, t_next - h);
+        w.torque_W += ActuationTorque(m.actuations, t_next - h, s.pose.q_WB);
         w = ApplyAddedMass(m.hydro, m.mass, e.inertia_B, s.pose.q_WB, w);
         e.body->applyCentralForce(ToBt(w.force_W));
         e.body->applyTorque(ToBt(w.torque_W));

@@ -90,11 +90,13 @@ Eigen::Vector3d PathVelocity(const PathModel& path, const Pose& start, double t)
   return Eigen::Vector3d::Zero();
 }
 
-Eigen::Vector3d ActuationTorque(const std::vector<ActuationModel>& actuations, double t) {
+Eigen::Vector3d ActuationTorque(const std::vector<ActuationModel>& actuations,
+                                double t,
+                                const Eigen::Quaterniond& q_WB) {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (const auto& a : actuations) {
     if (a.kind == ActuationModel::Kind::kForce && t >= a.start_time && t < a.end_time) {
-      total += a.torque_W;
+      total += a.force_in_body_frame ? Eigen::Vector3d(q_WB * a.torque) : a.torque;
     }
   }
   return total;

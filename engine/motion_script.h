@@ -58,15 +58,20 @@ struct ActuationModel {
   double start_time = 0.0;                               ///< [s]
   double end_time = 1e300;                               ///< [s]
   Eigen::Vector3d force = Eigen::Vector3d::Zero();       ///< kForce [N]
-  bool force_in_body_frame = false;                      ///< kForce: `force` is in B, else W
+  /// kForce: `force` and `torque` are in the body frame B (they turn with the body), else W.
+  bool force_in_body_frame = false;
   Eigen::Vector3d velocity_W = Eigen::Vector3d::Zero();  ///< kVelocitySetpoint target [m/s]
   double gain = 0.0;       ///< kVelocitySetpoint: F = gain (v_target - v) [N s/m]
   double max_force = 0.0;  ///< kVelocitySetpoint: |F| limit [N]; 0 = unlimited
-  Eigen::Vector3d torque_W = Eigen::Vector3d::Zero();  ///< kForce: applied torque [N m], world
+  /// kForce: applied torque about the centre of mass [N m], in the frame of `force`.
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
 };
 
-/// Torque [N m, world] of the active kForce actuations at time `t`.
-Eigen::Vector3d ActuationTorque(const std::vector<ActuationModel>& actuations, double t);
+/// Torque [N m, world] of the active kForce actuations at time `t` for a body with orientation
+/// `q_WB` (body-frame torques are rotated into W).
+Eigen::Vector3d ActuationTorque(const std::vector<ActuationModel>& actuations,
+                                double t,
+                                const Eigen::Quaterniond& q_WB);
 
 /// Force [N, world] that the active actuations of a body apply at time `t` given its current
 /// velocity `v_W` and orientation `q_WB`.

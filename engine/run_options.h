@@ -6,36 +6,20 @@
 #include <string>
 #include <string_view>
 
+#include "engine/scene_spec.h"
+
 namespace shoal::engine {
 
-/// How the devices of a potential-mode network see each other.
-enum class CouplingModel {
-  /// Full hardware chain: DAC -> R_ij -> high-pass -> amplifier -> noise -> ADC (default).
-  kHardware,
-  /// Ideal linear coupling xi^w_i = sum_j g_ij xi^o_j with the small-signal gains g_ij of the
-  /// chain (no filter, noise, saturation or quantisation).
-  kMatrix,
-  /// Paper eq:coupl121: xi^w_i = g_ii xi^o_i + sum_{j != i} g^j xi^o_j, with one gain per
-  /// emitting dipole g^j reduced from the matrix (PerDipoleReduction).
-  kPerDipole,
-};
-/// "hardware" / "matrix" / "per-dipole".
-std::string_view ToString(CouplingModel m);
-/// Inverse of ToString; throws InputError naming `where` and the allowed names.
+/// Parses a `--coupling` value ("hardware" / "matrix" / "per-dipole", as `field.coupling`);
+/// throws InputError naming `where`, the value and the allowed names.
 CouplingModel ParseCouplingModel(std::string_view name, std::string_view where);
-
-/// How g^j is formed from the column j of g_ij.
-enum class PerDipoleReduction {
-  kMeanOverReceivers,  ///< g^j = mean over receivers i != j of g_ij (= column sum / (m - 1))
-  kMaxOverReceivers,   ///< g^j = the g_ij of largest magnitude over i != j (nearest receiver)
-};
-/// "mean" / "max".
-std::string_view ToString(PerDipoleReduction r);
+/// Parses a `--reduction` value ("mean" / "max", as `field.reduction`); throws like above.
 PerDipoleReduction ParsePerDipoleReduction(std::string_view name, std::string_view where);
 
+/// The coupling model and the per-dipole reduction are scene keys (`field.coupling`,
+/// `field.reduction`, see FieldSpec); `shoal run --coupling/--reduction` overrides them by
+/// editing the SceneSpec before the Simulation is built.
 struct RunOptions {
-  CouplingModel coupling = CouplingModel::kHardware;
-  PerDipoleReduction reduction = PerDipoleReduction::kMeanOverReceivers;
   /// Receiver noise near a wall relative to `hardware.noise_rms` (which is the mid-tank level):
   /// paper Part 1, peak-to-peak 0.08 V near the wall against 0.03 V mid-tank.
   double wall_noise_factor = 8.0 / 3.0;

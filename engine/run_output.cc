@@ -49,7 +49,7 @@ std::string TracesCsv(const SceneSpec& scene, const RunResult& result) {
 }
 
 std::string SummaryJson(const SceneSpec& scene,
-                        const RunOptions& options,
+                        const RunOptions& /*options*/,
                         const RunResult& result,
                         const RunSummary& summary) {
   json j;
@@ -59,9 +59,9 @@ std::string SummaryJson(const SceneSpec& scene,
   j["shoal_version"] = kVersion;
   j["scene"] = scene.source;
   j["seed"] = scene.simulation.seed;
-  j["coupling"] = std::string(ToString(options.coupling));
-  if (options.coupling == CouplingModel::kPerDipole) {
-    j["per_dipole_reduction"] = std::string(ToString(options.reduction));
+  j["coupling"] = std::string(ToString(scene.field.coupling));
+  if (scene.field.coupling == CouplingModel::kPerDipole) {
+    j["per_dipole_reduction"] = std::string(ToString(scene.field.reduction));
   }
   j["simulated_time"] = result.sim_time;
   j["duration"] = result.duration;

@@ -107,6 +107,8 @@ BodyModel MakeBodyModel(const SceneSpec& scene, const BodySpec& b, const RunOpti
 
   const MotionSpec& mo = b.motion;
   m.motion = MotionKind::kDynamic;
+  m.velocity_W = b.velocity;  // the loader allows it only on dynamic bodies
+  m.path.start_time = mo.start_time;
   m.path.orient_along_path = mo.orient == MotionOrient::kPath;
   switch (mo.kind) {
     case MotionType::kStatic:
@@ -137,13 +139,18 @@ BodyModel MakeBodyModel(const SceneSpec& scene, const BodySpec& b, const RunOpti
       a.velocity_W = mo.velocity;
       a.gain = m.mass * mo.gain;  // scene: F = m gain (v_set - v)
       a.max_force = mo.max_force;
+      a.start_time = mo.start_time;
+      if (mo.stop_time) a.end_time = *mo.stop_time;
       m.actuations.push_back(a);
       break;
     }
     case MotionType::kForce: {
       ActuationModel a;
       a.force = mo.force;
-      a.torque_W = mo.torque;
+      a.torque = mo.torque;
+      a.force_in_body_frame = mo.force_in_body_frame;
+      a.start_time = mo.start_time;
+      if (mo.stop_time) a.end_time = *mo.stop_time;
       m.actuations.push_back(a);
       break;
     }

@@ -129,7 +129,14 @@ void ReadField(TomlTable& top, const TankSpec& tank, FieldSpec& s) {
   s.resolve_distance = t->Number("resolve_distance", s.resolve_distance, Range{0.0, 1.0}, "m");
   s.resolve_every = static_cast<int>(t->Integer("resolve_every", s.resolve_every, 0, 1000000000));
   s.interpolate = t->Bool("interpolate", s.interpolate);
+  s.coupling = t->Enum<CouplingModel>("coupling", s.coupling);
+  s.reduction = t->Enum<PerDipoleReduction>("reduction", s.reduction);
   t->RejectUnknownKeys();
+
+  if (t->Has("reduction") && s.coupling != CouplingModel::kPerDipole)
+    throw t->Error("reduction", "reduction applies to coupling = \"per-dipole\" only (coupling "
+                                "is \"" + std::string(ToString(s.coupling)) +
+                                "\"); remove it or set coupling = \"per-dipole\"");
 
   if (s.water_depth > tank.size.z() * (1 + 1e-12))
     throw t->Error("water_depth", "water_depth = " + FormatNumber(s.water_depth) +

@@ -18,6 +18,10 @@ struct NameTable;
 
 SHOAL_NAME_TABLE(FieldSolver, {FieldSolver::kAuto, "auto"}, {FieldSolver::kCholmod, "cholmod"},
                  {FieldSolver::kPfmg, "pfmg"})
+SHOAL_NAME_TABLE(CouplingModel, {CouplingModel::kHardware, "hardware"},
+                 {CouplingModel::kMatrix, "matrix"}, {CouplingModel::kPerDipole, "per-dipole"})
+SHOAL_NAME_TABLE(PerDipoleReduction, {PerDipoleReduction::kMeanOverReceivers, "mean"},
+                 {PerDipoleReduction::kMaxOverReceivers, "max"})
 SHOAL_NAME_TABLE(ShapeType, {ShapeType::kSphere, "sphere"}, {ShapeType::kBox, "box"},
                  {ShapeType::kCapsule, "capsule"}, {ShapeType::kCylinder, "cylinder"},
                  {ShapeType::kCompound, "compound"})
@@ -81,6 +85,8 @@ std::vector<std::string_view> EnumNames() {
   template std::vector<std::string_view> EnumNames<E>();
 
 SHOAL_ENUM_API(FieldSolver)
+SHOAL_ENUM_API(CouplingModel)
+SHOAL_ENUM_API(PerDipoleReduction)
 SHOAL_ENUM_API(ShapeType)
 SHOAL_ENUM_API(MotionType)
 SHOAL_ENUM_API(MotionOrient)

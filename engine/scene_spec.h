@@ -88,6 +88,24 @@ struct TankSpec {
 /// `field.solver`.
 enum class FieldSolver { kAuto, kCholmod, kPfmg };
 
+/// `field.coupling`: how the devices of a potential-mode network see each other.
+enum class CouplingModel {
+  /// Full hardware chain: DAC -> R_ij -> high-pass -> amplifier -> noise -> ADC (default).
+  kHardware,
+  /// Ideal linear coupling xi^w_i = sum_j g_ij xi^o_j with the small-signal gains g_ij of the
+  /// chain (no filter, noise, saturation or quantisation).
+  kMatrix,
+  /// Paper eq:coupl121: xi^w_i = g_ii xi^o_i + sum_{j != i} g^j xi^o_j, with one gain per
+  /// emitting dipole g^j reduced from the matrix g_ij (`field.reduction`).
+  kPerDipole,
+};
+
+/// `field.reduction`: how the per-dipole gain g^j is formed from column j of g_ij.
+enum class PerDipoleReduction {
+  kMeanOverReceivers,  ///< "mean": g^j = mean over receivers i != j of g_ij
+  kMaxOverReceivers,   ///< "max": g^j = the g_ij of largest magnitude over receivers i != j
+};
+
 /// `[field]`: the quasi-static conduction problem on a structured grid.
 struct FieldSpec {
   int dimension = 3;          ///< 2 (depth-averaged sheet) or 3
@@ -105,6 +123,12 @@ struct FieldSpec {
   /// Interpolate the coupling gains linearly in time between two solves (true) or hold the
   /// last solved gains (false).
   bool interpolate = true;
+  /// How receivers see emitters: the full hardware chain (default), the ideal gain matrix
+  /// g_ij, or the paper's per-dipole gains g^j (eq:coupl121).
+  CouplingModel coupling = CouplingModel::kHardware;
+  /// coupling = per-dipole: g^j = mean (default) or largest-magnitude g_ij over receivers
+  /// i != j that have a receiver. Ignored by the other coupling models.
+  PerDipoleReduction reduction = PerDipoleReduction::kMeanOverReceivers;
   KeyLocations loc;
   bool operator==(const FieldSpec&) const = default;
 };
@@ -549,6 +573,8 @@ inline Eigen::Matrix3d BodyRotation(const Eigen::Vector3d& orientation_deg) {
 
 /// The scene-file name of an enumerator (e.g. FieldSolver::kPfmg -> "pfmg").
 std::string_view ToString(FieldSolver v);
+std::string_view ToString(CouplingModel v);       ///< "hardware" / "matrix" / "per-dipole"
+std::string_view ToString(PerDipoleReduction v);  ///< "mean" / "max"
 std::string_view ToString(ShapeType v);
 std::string_view ToString(MotionType v);
 std::string_view ToString(MotionOrient v);

@@ -262,7 +262,9 @@ std::string WriteResolvedScene(const SceneSpec& scene) {
   o << "solver = " << Str(std::string(ToString(f.solver))) << "\ntolerance = "
     << Num(f.tolerance) << "\nresolve_distance = " << Num(f.resolve_distance)
     << "\nresolve_every = " << f.resolve_every << "\ninterpolate = " << Bool(f.interpolate)
-    << "\n";
+    << "\ncoupling = " << Str(std::string(ToString(f.coupling))) << "\n";
+  if (f.coupling == CouplingModel::kPerDipole)
+    o << "reduction = " << Str(std::string(ToString(f.reduction))) << "\n";
 
   // [[auv]] entries first, then [[obstacle]], each in spec order (the loader's order).
   for (const BodySpec& b : scene.bodies)

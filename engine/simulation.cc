@@ -32,30 +32,14 @@ const char* ToString(RunStatus s) {
   return "?";
 }
 
-std::string_view ToString(CouplingModel m) {
-  switch (m) {
-    case CouplingModel::kHardware: return "hardware";
-    case CouplingModel::kMatrix: return "matrix";
-    case CouplingModel::kPerDipole: return "per-dipole";
-  }
-  return "?";
-}
-
 CouplingModel ParseCouplingModel(std::string_view name, std::string_view where) {
-  for (auto m : {CouplingModel::kHardware, CouplingModel::kMatrix, CouplingModel::kPerDipole}) {
-    if (name == ToString(m)) return m;
-  }
+  if (auto m = ParseEnum<CouplingModel>(name)) return *m;
   throw InputError(std::string(where) + ": coupling = '" + std::string(name) +
                    "'; allowed: hardware, matrix, per-dipole");
 }
 
-std::string_view ToString(PerDipoleReduction r) {
-  return r == PerDipoleReduction::kMeanOverReceivers ? "mean" : "max";
-}
-
 PerDipoleReduction ParsePerDipoleReduction(std::string_view name, std::string_view where) {
-  if (name == "mean") return PerDipoleReduction::kMeanOverReceivers;
-  if (name == "max") return PerDipoleReduction::kMaxOverReceivers;
+  if (auto r = ParseEnum<PerDipoleReduction>(name)) return *r;
   throw InputError(std::string(where) + ": per-dipole reduction = '" + std::string(name) +
                    "'; allowed: mean, max");
 }
@@ -63,6 +47,15 @@ PerDipoleReduction ParsePerDipoleReduction(std::string_view name, std::string_vi
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// `oscillator.k1_offset`: added to every k1 the compensation can use (constant, both signs,
+// every table node), so that k1(xi^o) becomes k1(xi^o) + offset for all xi^o.
+void OffsetK1(double offset, osc::K1Compensation* k1) {
+  k1->k1 += offset;
+  k1->k1_positive += offset;
+  k1->k1_negative += offset;
+  for (double& v : k1->table_k1) v += offset;
+}
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double Seconds(Clock::time_point a) {
@@ -294,6 +287,7 @@ struct Simulation::Impl {
         d.map.k1.strategy = osc::K1Strategy::kConstant;
         d.map.k1.k1 = *s.oscillator.k1;
       }
+      OffsetK1(s.oscillator.k1_offset, &d.map.k1);
     }
     d.hw.dac.bits = h.dac_bits;
     d.hw.dac.output_max = h.dac_voltage;
@@ -481,7 +475,7 @@ struct Simulation::Impl {
       i_c = now.y_cc * (v_c - now.b_cp * v_p);
       for (size_t k = 0; k < c_dev.size(); ++k) devs[c_dev[k]].current_i = i_c[k];
     }
-    if (options.coupling != CouplingModel::kHardware) return;
+    if (scene.field.coupling != CouplingModel::kHardware) return;
     u_q = now.a_qp * v_p;
     if (!c_dev.empty()) u_q += now.r_qc * i_c;
     for (size_t k = 0; k < q_dev.size(); ++k) devs[q_dev[k]].receiver->SetInput(t, u_q[k]);
@@ -508,7 +502,7 @@ struct Simulation::Impl {
 
   double Receive(Dev& d, double t) {
     if (d.q < 0) return 0.0;
-    if (options.coupling == CouplingModel::kHardware) {
+    if (scene.field.coupling == CouplingModel::kHardware) {
       RefreshInputs(t);
       const ReceiverSample s = d.receiver->Sample(t, noise_sigma[d.q]);
       if (s.saturated) ++result.devices[d.index].saturated;
@@ -518,11 +512,12 @@ struct Simulation::Impl {
     LinksAt(t);
     const Eigen::MatrixXd g = SmallSignalGains(now, scales);
     Eigen::VectorXd gj;
-    if (options.coupling == CouplingModel::kPerDipole) gj = PerDipoleGains(g, has_receiver, options.reduction);
+    if (scene.field.coupling == CouplingModel::kPerDipole)
+      gj = PerDipoleGains(g, has_receiver, scene.field.reduction);
     double sum = 0;
     for (const Dev& e : devs) {
       if (!e.signal_on || e.p < 0) continue;
-      const double gain = (options.coupling == CouplingModel::kPerDipole && e.index != d.index)
+      const double gain = (scene.field.coupling == CouplingModel::kPerDipole && e.index != d.index)
                               ? gj[e.index]
                               : g(d.index, e.index);
       sum += gain * e.emitted;
@@ -540,7 +535,7 @@ struct Simulation::Impl {
     cs.receive_scale = d.receive_scale;
     LinksAt(t);
     cs.self_transfer = (d.p >= 0 && d.q >= 0) ? now.a_qp(d.q, d.p) : 0.0;
-    cs.ideal = options.coupling != CouplingModel::kHardware;
+    cs.ideal = scene.field.coupling != CouplingModel::kHardware;
     if (cs.ideal) cs.ideal_gain = SmallSignalGains(now, scales)(d.index, d.index);
     cs.period = s.clock.period;
     cs.pulse_duration = s.clock.pulse_duration.value_or(s.clock.period);
@@ -556,6 +551,7 @@ struct Simulation::Impl {
     cs.table_bins = s.calibration.table_bins;
     const SelfCalibrationResult r = SelfCalibrate(cs);
     d.map.k1 = r.k1;
+    OffsetK1(d.spec.oscillator.k1_offset, &d.map.k1);
     ++d.calibrations;
     DeviceRecord& rec = result.devices[d.index];
     rec.calibrations = d.calibrations;

@@ -1,5 +1,6 @@
 #include "oscillators/bifurcation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -70,12 +71,14 @@ struct Block {
   int count = 0;     // lanes
 };
 
-// Lanes per block: long inner loops for single maps, cache-sized blocks for networks.
-int LanesFor(int m) { return m == 1 ? 128 : 32; }
+// Lanes per block: long inner loops (up to 128 lanes) while the block's five m x lanes arrays
+// stay within ~256 KB (L2); at least 16 lanes.
+int LanesFor(int m) { return std::clamp(6400 / m, 16, 128); }
 
 void RunBatched(const BifurcationSpec& s, const Block& b, BifurcationResult& r) {
   internal::Lanes L;
-  L.n = b.count;
+  L.used = b.count;
+  L.n = (b.count + internal::kGroup - 1) / internal::kGroup * internal::kGroup;  // zero padding
   bool self = true, delay = false, coupled = false;
   for (int l = 0; l < b.count; ++l) {
     const size_t item = b.first + static_cast<size_t>(l);
@@ -85,16 +88,16 @@ void RunBatched(const BifurcationSpec& s, const Block& b, BifurcationResult& r) 
     const int m = model.num_devices();
     if (l == 0) {
       L.m = m;
-      const size_t size = static_cast<size_t>(m) * static_cast<size_t>(b.count);
+      const size_t size = static_cast<size_t>(m) * static_cast<size_t>(L.n);
       for (auto* v : {&L.alpha, &L.g, &L.x, &L.p1, &L.p2}) v->assign(size, 0.0);
-      for (auto* v : {&L.k3, &L.k4, &L.sum}) v->assign(static_cast<size_t>(b.count), 0.0);
+      for (auto* v : {&L.k3, &L.k4}) v->assign(static_cast<size_t>(L.n), 0.0);
       L.diverged.assign(static_cast<size_t>(b.count), -1);
       self = m == 1 || model.spec().include_self;
     }
     const std::vector<double> g = BatchGains(model);
     const Eigen::VectorXd x0 = ItemInitial(s, k, a, m);
     for (int j = 0; j < m; ++j) {
-      const size_t q = static_cast<size_t>(j * b.count + l);
+      const size_t q = static_cast<size_t>(j) * static_cast<size_t>(L.n) + static_cast<size_t>(l);
       L.alpha[q] = model.alpha(j);
       L.g[q] = g[static_cast<size_t>(j)];
       coupled = coupled || L.g[q] != 0.0;
@@ -199,7 +202,9 @@ BifurcationResult ComputeBifurcation(const BifurcationSpec& spec) {
   }
 
   const long nb = static_cast<long>(blocks.size());
-#pragma omp parallel for schedule(dynamic, 1)
+  // Static round-robin over the fixed blocks: block costs grow with m in an m sweep, so
+  // interleaving balances the threads; the partition itself never depends on the schedule.
+#pragma omp parallel for schedule(static, 1)
   for (long bi = 0; bi < nb; ++bi) {
     const Block& b = blocks[static_cast<size_t>(bi)];
     if (batched[static_cast<size_t>(bi)]) {

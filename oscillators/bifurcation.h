@@ -15,8 +15,9 @@
 ///
 /// Hot path: single-device maps (any coupling reduces to c x; k3/k4 delays allowed) and
 /// synchronous uncoupled or per-dipole networks, all without mirror, run a lane-batched kernel
-/// (internal/lane_kernel.h: blocks of 128 (m = 1) or 32 (m > 1) items advanced together,
-/// allocation-free per step, AVX2 when the CPU has it) that rounds exactly like network.h's
+/// (internal/lane_kernel.h: blocks of up to 128 items, fewer for large m so that a block stays
+/// in L2, advanced together branch-free, allocation-free per step, AVX2 when the CPU has it;
+/// the first diverged step is tracked per lane) that rounds exactly like network.h's
 /// Step; everything else (mirror, matrix/neighbour networks, asynchronous order) runs Step.
 /// Blocks are a fixed partition of the items, so results do not depend on the thread count.
 

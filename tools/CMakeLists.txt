@@ -5,6 +5,8 @@ add_executable(shoal
   cmd_batch.cc batch/sweep_value.cc batch/toml_path.cc batch/sweep_spec.cc batch/sweep_expand.cc batch/hash.cc batch/run_record.cc batch/manifest.cc batch/shard.cc batch/child_process.cc batch/run_pool.cc batch/interrupt.cc batch/progress.cc batch/results_table.cc batch/batch_plan.cc batch/scheduler_local.cc batch/scheduler_mpi.cc batch/merge.cc batch/sweep_curve.cc
   cmd_orbit.cc
   cmd_run.cc
+  cmd_render.cc
+  render_bridge.cc
   cmd_bifurcation.cc
   cmd_plot.cc
   cmd_paper.cc

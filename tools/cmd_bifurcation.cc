@@ -1,6 +1,7 @@
 // `shoal bifurcation`: orbit diagram of any of the paper's models over one parameter
 // (alpha, k2, k3, k4, e, m, gamma, mirror-gain, gain): N values x attempts with random initial
-// conditions, a transient, then the kept states of one device, written as CSV "param,x".
+// conditions, a transient, then the kept states of one device, written as CSV "param,x"
+// (-o) and/or drawn as a PNG density plot (--png; render/bifurcation_plot.h).
 // Diverged attempts are left out (their count goes to stderr). OpenMP-parallel, bitwise
 // identical for any thread count (oscillators/bifurcation.h).
 #include <fmt/format.h>
@@ -10,11 +11,15 @@
 #include <iterator>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "common/atomic_file.h"
 #include "common/error.h"
 #include "oscillators/bifurcation.h"
 #include "oscillators/sweep.h"
+#include "render/bifurcation_plot.h"
+#include "render/png_io.h"
+#include "render/renderer.h"
 #include "tools/command_registry.h"
 #include "tools/paper_network_options.h"
 
@@ -37,6 +42,9 @@ struct BifurcationArgs {
   uint64_t seed = 1;
   int device = 0;
   std::string output;
+  std::string png;
+  int png_width = 1024;
+  int png_height = 768;
 };
 
 int RunBifurcation(const BifurcationArgs& a) {
@@ -80,7 +88,19 @@ int RunBifurcation(const BifurcationArgs& a) {
         fmt::format("--values x --attempts x --keep = {:.0f} samples; must be <= {:.0f}", samples,
                     kMaxSamples));
   }
-  if (a.output.empty()) throw shoal::InputError("--output is required (CSV file path)");
+  if (a.output.empty() && a.png.empty()) {
+    throw shoal::InputError("give -o/--output (CSV file) and/or --png (PNG file)");
+  }
+  if (!a.png.empty()) {
+    shoal::render::PlotFrameOptions frame;
+    frame.width = a.png_width;
+    frame.height = a.png_height;
+    try {
+      shoal::render::ValidatePlotFrame(frame);
+    } catch (const shoal::InputError& e) {
+      throw shoal::InputError(fmt::format("--png-width x --png-height: {}", e.what()));
+    }
+  }
 
   // Parameter-specific requirements, with the option that fixes them.
   using P = osc::SweepParameter;
@@ -139,6 +159,11 @@ int RunBifurcation(const BifurcationArgs& a) {
   const osc::BifurcationResult r = osc::ComputeBifurcation(spec);
   fmt::memory_buffer out;
   fmt::format_to(std::back_inserter(out), "param,x\n");
+  std::vector<double> param, state;
+  if (!a.png.empty()) {
+    param.reserve(static_cast<size_t>(samples));
+    state.reserve(static_cast<size_t>(samples));
+  }
   int diverged = 0;
   for (int k = 0; k < a.values; ++k) {
     const double v = r.values[static_cast<size_t>(k)];
@@ -148,19 +173,47 @@ int RunBifurcation(const BifurcationArgs& a) {
         continue;
       }
       for (int s = 0; s < a.keep; ++s) {
-        fmt::format_to(std::back_inserter(out), "{:.17g},{:.17g}\n", v, r.sample(k, at, s));
+        if (!a.output.empty()) {
+          fmt::format_to(std::back_inserter(out), "{:.17g},{:.17g}\n", v, r.sample(k, at, s));
+        }
+        if (!a.png.empty()) {
+          param.push_back(v);
+          state.push_back(r.sample(k, at, s));
+        }
       }
     }
   }
-  shoal::WriteFileAtomic(a.output, std::string_view(out.data(), out.size()));
-  std::fprintf(stderr, "wrote %s: %d values x %d attempts x %d kept steps; %d attempts diverged\n",
-               a.output.c_str(), a.values, a.attempts, a.keep, diverged);
+  if (!a.output.empty()) {
+    shoal::WriteFileAtomic(a.output, std::string_view(out.data(), out.size()));
+    std::fprintf(stderr, "wrote %s: %d values x %d attempts x %d kept steps; %d attempts diverged\n",
+                 a.output.c_str(), a.values, a.attempts, a.keep, diverged);
+  }
+  if (!a.png.empty()) {
+    if (param.empty()) {
+      throw shoal::NumericalError(fmt::format(
+          "--png {}: every attempt diverged; nothing to draw", a.png));
+    }
+    shoal::render::BifurcationPlotOptions o;
+    o.frame.width = a.png_width;
+    o.frame.height = a.png_height;
+    o.frame.title = fmt::format("Bifurcation diagram over {}", a.param);
+    o.frame.subtitle = fmt::format(
+        "device {}, {} values x {} attempts, {} kept after {} transient steps, seed {}", a.device,
+        a.values, a.attempts, a.keep, a.transient, a.seed);
+    o.parameter_label = a.param;
+    o.state_label = "x";
+    shoal::render::Renderer renderer;
+    const shoal::render::Image img = shoal::render::RenderBifurcationPlot(renderer, param, state, o);
+    shoal::render::WritePng(a.png, img, shoal::render::MakePngMetadata("bifurcation", 0.0, "x"));
+    std::fprintf(stderr, "wrote %s: %zu points; %d attempts diverged\n", a.png.c_str(),
+                 param.size(), diverged);
+  }
   return 0;
 }
 
 static shoal::tools::CommandRegistrar reg(
     "bifurcation",
-    "Orbit diagram over one parameter (alpha, k2, k3, k4, e, m, gamma, ...) as CSV param,x",
+    "Orbit diagram over one parameter (alpha, k2, k3, k4, e, m, gamma, ...) as CSV and/or PNG",
     [](CLI::App& sub) {
       auto a = std::make_shared<BifurcationArgs>();
       shoal::tools::AddNetworkOptions(sub, a->net);
@@ -183,7 +236,13 @@ static shoal::tools::CommandRegistrar reg(
       sub.add_option("--seed", a->seed, "Seed (every item seeded from its own indices)")
           ->capture_default_str();
       sub.add_option("--device", a->device, "Recorded device [0, m - 1]")->capture_default_str();
-      sub.add_option("-o,--output", a->output, "CSV file to write")->required();
+      sub.add_option("-o,--output", a->output,
+                     "CSV file \"param,x\" to write (give it, --png, or both)");
+      sub.add_option("--png", a->png,
+                     "PNG file: the diagram drawn as a point-density plot, x over the parameter "
+                     "(give it, -o, or both)");
+      sub.add_option("--png-width", a->png_width, "PNG width [px]")->capture_default_str();
+      sub.add_option("--png-height", a->png_height, "PNG height [px]")->capture_default_str();
       return [a]() { return RunBifurcation(*a); };
     });
 

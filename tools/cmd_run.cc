@@ -255,25 +255,49 @@ void WritePlots(const engine::SceneSpec& scene, const engine::RunResult& r,
 struct RunArgs {
   std::string scene;
   std::string out;
-  std::string coupling = "hardware";
-  std::string reduction = "mean";
+  std::string coupling;   // empty: the scene's field.coupling
+  std::string reduction;  // empty: the scene's field.reduction
   bool no_render = false;
   bool quiet = false;
   double substep = 2e-3;
 };
 
+// --coupling / --reduction override the scene's field.coupling / field.reduction (the resolved
+// scene and summary.json then record the values actually run). Says so on stderr.
+void ApplyCouplingOverrides(const RunArgs& a, engine::SceneSpec* scene) {
+  engine::FieldSpec& f = scene->field;
+  if (!a.coupling.empty()) {
+    const engine::CouplingModel m = engine::ParseCouplingModel(a.coupling, "--coupling");
+    std::fprintf(stderr,
+                 "shoal run: --coupling %s overrides the scene's field.coupling = \"%s\"\n",
+                 a.coupling.c_str(), std::string(engine::ToString(f.coupling)).c_str());
+    f.coupling = m;
+  }
+  if (!a.reduction.empty()) {
+    const engine::PerDipoleReduction r = engine::ParsePerDipoleReduction(a.reduction, "--reduction");
+    if (f.coupling != engine::CouplingModel::kPerDipole) {
+      throw InputError("--reduction " + a.reduction +
+                       ": applies to coupling \"per-dipole\" only (coupling is \"" +
+                       std::string(engine::ToString(f.coupling)) + "\")");
+    }
+    std::fprintf(stderr,
+                 "shoal run: --reduction %s overrides the scene's field.reduction = \"%s\"\n",
+                 a.reduction.c_str(), std::string(engine::ToString(f.reduction)).c_str());
+    f.reduction = r;
+  }
+}
+
 int RunCommand(const RunArgs& a) {
   using Clock = std::chrono::steady_clock;
   engine::RunOptions options;
-  options.coupling = engine::ParseCouplingModel(a.coupling, "--coupling");
-  options.reduction = engine::ParsePerDipoleReduction(a.reduction, "--reduction");
   if (!(a.substep > 0 && a.substep <= 0.1)) {
     throw InputError("--physics-substep: " + std::to_string(a.substep) + "; must be in (0, 0.1] s");
   }
   options.physics_substep = a.substep;
   options.stop_requested = &g_stop;
 
-  const engine::SceneSpec scene = engine::LoadScene(a.scene);
+  engine::SceneSpec scene = engine::LoadScene(a.scene);
+  ApplyCouplingOverrides(a, &scene);
   const std::filesystem::path dir(a.out);
   auto t_io = Clock::now();
   engine::BeginRunOutput(dir, scene);
@@ -325,9 +349,11 @@ CommandRegistrar reg("run", "Simulate a scene; write traces, summary and field m
                        sub.add_option("scene", args->scene, "Scene file (TOML)")->required();
                        sub.add_option("-o,--output", args->out, "Output folder")->required();
                        sub.add_option("--coupling", args->coupling,
-                                      "hardware (full chain), matrix (g_ij) or per-dipole (g^j)");
+                                      "override field.coupling: hardware (full chain), matrix "
+                                      "(g_ij) or per-dipole (g^j)");
                        sub.add_option("--reduction", args->reduction,
-                                      "per-dipole g^j from g_ij: mean or max over receivers");
+                                      "override field.reduction: per-dipole g^j = mean or max of "
+                                      "g_ij over receivers i != j");
                        sub.add_option("--physics-substep", args->substep,
                                       "longest Bullet substep [s] (default 0.002)");
                        sub.add_flag("--no-render", args->no_render, "skip PNG field maps and plots");

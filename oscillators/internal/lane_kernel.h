@@ -14,12 +14,16 @@
 
 namespace shoal::osc::internal {
 
+/// Lanes are advanced in groups of this many (two AVX2 vectors): Lanes::n must be a multiple.
+inline constexpr int kGroup = 8;
+
 /// Lane data, layout [device j * n + lane l].
 struct Lanes {
   int m = 0;                           // devices per item
-  int n = 0;                           // lanes
+  int n = 0;                           // lanes, a multiple of kGroup (padding lanes: all zero)
+  int used = 0;                        // lanes with output (<= n); the rest are padding
   std::vector<double> alpha, g, x, p1, p2;  // m * n
-  std::vector<double> k3, k4, sum;          // n
+  std::vector<double> k3, k4;               // n
   std::vector<int64_t> diverged;            // n, -1 while bounded
 };
 
@@ -29,7 +33,7 @@ struct LaneRecord {
   int record = 1;         // recorded states
   int device = 0;         // recorded device
   double threshold = 1e3;  // divergence bound on |x|
-  double* out = nullptr;   // lane l's samples at out[l * record + r]
+  double* out = nullptr;   // lane l's samples at out[l * record + r], l < Lanes::used
 };
 
 /// Runs the lanes for transient + record - 1 steps. `map`, `self` (keep j = i term),

@@ -87,7 +87,7 @@ BatchPlan PlanBatch(const std::filesystem::path& sweep_file,
     if (!shard.Contains(point.index)) continue;
     if (validate) {
       try {
-        validate(text, PointLabel(spec, point));
+        validate(text, fmt::format("generated scene of point {}", point.index));
       } catch (const InputError& e) {
         const SourceLocation where = spec.parameters.empty() ? SourceLocation{spec.file, 0, 0}
                                                              : spec.parameters.front().where;
