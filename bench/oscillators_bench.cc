@@ -116,7 +116,7 @@ void BM_BifurcationDiagram2000x2000(benchmark::State& state) {
   spec.to = 3.6;
   spec.num_values = 2000;
   spec.attempts = 1;
-  spec.transient = 1000;
+  spec.transient = 1001;  // 2000 steps in all, keeping x_1001 .. x_2000 as the numpy script
   spec.record = 1000;
   spec.classify = false;
   osc::BifurcationResult r;
@@ -156,7 +156,7 @@ void BM_CollSweep(benchmark::State& state) {
   spec.to = 30;
   spec.num_values = 29;
   spec.attempts = 100;
-  spec.transient = 10000 - 4;
+  spec.transient = 10000 - 3;  // 1e4 steps in all, keeping x_9997 .. x_10000 as coll_sweep.py
   spec.record = 4;
   spec.classify = false;
   osc::BifurcationResult r;

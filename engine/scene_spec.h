@@ -127,7 +127,7 @@ struct FieldSpec {
   /// g_ij, or the paper's per-dipole gains g^j (eq:coupl121).
   CouplingModel coupling = CouplingModel::kHardware;
   /// coupling = per-dipole: g^j = mean (default) or largest-magnitude g_ij over receivers
-  /// i != j that have a receiver. Ignored by the other coupling models.
+  /// i != j that have a receiver. Giving it with another coupling model is an input error.
   PerDipoleReduction reduction = PerDipoleReduction::kMeanOverReceivers;
   KeyLocations loc;
   bool operator==(const FieldSpec&) const = default;

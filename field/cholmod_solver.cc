@@ -62,9 +62,13 @@ double PhysicalMemoryBytes() {
 // A fresh factorisation's residual above this means the system is too ill-conditioned
 // to trust (a well-posed FV system solves to ~1e-13 even at contrast 1e4).
 constexpr double kFreshResidualLimit = 1e-6;
-// Pivot ratio below which the matrix is singular to working precision. A grounded FV
-// Laplacian of N cells at contrast C has a ratio of about 1 / (N C) (>= 1e-11 for the
-// largest grids CHOLMOD can hold); a floating component gives ~1e-16.
+// Relative pivot (a pivot over its own row's diagonal entry) below which the matrix is
+// singular to working precision. Each pivot is measured against its own diagonal, not the
+// largest pivot, so a legitimately weak cell (small conductances on every face, e.g. a cell
+// almost covered by an insulator) is not mistaken for a singularity: an isolated weak cell
+// has a relative pivot near 1. A grounded FV Laplacian of N cells at contrast C has relative
+// pivots >= about 1 / (N C) (>= 1e-11 for the largest grids CHOLMOD can hold); the last
+// pivot of a floating component is rounding noise, ~1e-16 of its diagonal.
 constexpr double kSingularPivotRatio = 1e-14;
 
 // Maps CHOLMOD's status after `what` to a NumericalError (OK returns).
@@ -139,6 +143,7 @@ struct CholmodSolver::Impl {
   double factor_nnz = 0;
   // Effective face conductances and diagonal extras of the factorised matrix.
   std::vector<double> gx, gy, gz, extra;
+  std::vector<double> diagonal;  // of A, per cell (original order), set by FillValues
   std::vector<long> inverse_perm;
   std::vector<uint8_t> active;  // of the factorised system
 
@@ -214,6 +219,7 @@ struct CholmodSolver::Impl {
   // Fills A's values from the stored conductances (pattern fixed per grid).
   void FillValues() {
     auto* x = static_cast<double*>(A->x);
+    diagonal.resize(n());
     long pos = 0;
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j)
@@ -232,6 +238,7 @@ struct CholmodSolver::Impl {
           if (k > 0) x[pos++] = -wz0;
           if (j > 0) x[pos++] = -wy0;
           if (i > 0) x[pos++] = -wx0;
+          diagonal[c] = diag;
           x[pos++] = diag;
         }
   }
@@ -298,13 +305,16 @@ struct CholmodSolver::Impl {
     for (long q = 0; q < n(); ++q) inverse_perm[perm[q]] = q;
   }
 
-  // Smallest / largest pivot (D of LDL', squared diagonal of LL').
+  // Smallest relative pivot: min over pivots q of pivot_q / A(perm[q], perm[q]) (the pivot
+  // is D of LDL' or the squared diagonal of LL'). In (0, 1] for a positive definite A.
   double PivotRatio() const {
-    double lo = std::numeric_limits<double>::infinity(), hi = 0;
+    double lo = std::numeric_limits<double>::infinity();
     const auto* x = static_cast<const double*>(L->x);
+    const auto* perm = static_cast<const SuiteSparse_long*>(L->Perm);
+    long q = 0;
     auto visit = [&](double d) {
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
+      const double a = diagonal[perm[q++]];
+      lo = std::min(lo, a > 0 ? d / a : 0.0);
     };
     if (L->is_super) {
       const auto* super = static_cast<const SuiteSparse_long*>(L->super);
@@ -325,7 +335,7 @@ struct CholmodSolver::Impl {
         visit(L->is_ll ? d * d : d);
       }
     }
-    return hi > 0 ? lo / hi : 0.0;
+    return q > 0 ? lo : 0.0;
   }
 
   void Factorise() {

@@ -383,26 +383,42 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
     }
   }
 
-  // Active cells: those with an open face (a cell with every face closed carries nothing).
-  sys.active.assign(n, 0);
+  // Active cells: those whose faces carry more than kWeakCellFraction of a full water cell's
+  // total conductance (see conductivity_map.h). Dropping a cell closes its faces, which may
+  // weaken a neighbour below the threshold in turn, so repeat until nothing changes (a weak
+  // cell lowers a neighbour's total by less than the threshold: this settles in a few passes).
+  sys.active.assign(n, 1);
   auto face_of = [&](int a, int i, int j, int k) -> double& {
     if (a == 0) return sys.gx[sys.XFace(i, j, k)];
     if (a == 1) return sys.gy[sys.YFace(i, j, k)];
     return sys.gz[sys.ZFace(i, j, k)];
   };
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const int c = grid.CellIndex(i, j, k);
-        bool open = false;
-        for (int a = 0; a < num_axes && !open; ++a) {
-          int hi[3] = {i, j, k};
-          hi[a] += 1;
-          open = face_of(a, i, j, k) > 0 || face_of(a, hi[0], hi[1], hi[2]) > 0;
+  const double weak_limit = kWeakCellFraction * 2 * num_axes * sigma_water * thickness;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const int c = grid.CellIndex(i, j, k);
+          if (!sys.active[c]) continue;
+          double total = 0;
+          for (int a = 0; a < num_axes; ++a) {
+            int hi[3] = {i, j, k};
+            hi[a] += 1;
+            total += face_of(a, i, j, k) + face_of(a, hi[0], hi[1], hi[2]);
+          }
+          if (total > weak_limit) continue;
+          sys.active[c] = 0;
+          map.cell_state[c] = CellState::kInsulator;
+          changed = true;
+          for (int a = 0; a < num_axes; ++a) {
+            int hi[3] = {i, j, k};
+            hi[a] += 1;
+            face_of(a, i, j, k) = 0;
+            face_of(a, hi[0], hi[1], hi[2]) = 0;
+          }
         }
-        sys.active[c] = open ? 1 : 0;
-        if (!open) map.cell_state[c] = CellState::kInsulator;
-      }
+  }
 
   // Connected components of active cells through open faces (deterministic BFS).
   std::vector<int> label(n, -1);

@@ -11,6 +11,15 @@
 /// - Insulators (conductivity 0): the open-area fraction of each face (s x s samples on the
 ///   face; s samples along the edge in 2D) multiplies its conductance. Cells whose faces are
 ///   all closed drop out (active = 0, cell_state = kInsulator).
+/// - Weak cells: so do cells whose face conductances sum to no more than kWeakCellFraction of
+///   a full water cell's (2 * dims faces of sigma_water * h or sigma_water * depth). Such a
+///   cell lies almost wholly inside an insulator with only a sliver of a face open (the ramp
+///   makes the open fraction arbitrarily small, ~ (1 + d / delta)^2 / 2, as an edge or corner
+///   passes a sample line); it carries at most that fraction of one cell's current, but its
+///   near-empty row makes a near-zero pivot. Dropping it changes transfer resistances by
+///   O(kWeakCellFraction) relative (far below a motion step's change), so motion stays
+///   smooth (tests/field/moving_box_test.cc). Neighbours weakened by a dropped cell are
+///   checked again until none is left.
 /// - Conductors (conductivity > 0): the dual box of each face (h^3 centred on the face,
 ///   spanning the two half cells) is cut into s x s columns along the face normal; each
 ///   column is the series resistance of its s samples (resistivities mixed by occupancy),
@@ -41,6 +50,10 @@
 
 namespace shoal::field {
 
+/// Weak-cell threshold: a cell whose face conductances sum to at most this fraction of a
+/// full water cell's is dropped (see the file comment).
+inline constexpr double kWeakCellFraction = 1e-6;
+
 enum class RasterMethod {
   kSmooth,     ///< sub-cell fractions as described above (default)
   kStaircase,  ///< a cell/face belongs to a shape iff its centre does (for comparisons only)
@@ -62,7 +75,7 @@ struct RasterOptions {
 /// What a cell is, for messages and drawing.
 enum class CellState : uint8_t {
   kWater = 0,         ///< an unknown (may be partly covered by obstacles)
-  kInsulator = 1,     ///< wholly inside insulators (dropped)
+  kInsulator = 1,     ///< wholly (or all but a weak sliver, see above) inside insulators (dropped)
   kSealedPocket = 2,  ///< water cut off from the ground's component by insulators (dropped)
 };
 

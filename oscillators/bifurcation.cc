@@ -78,7 +78,8 @@ int LanesFor(int m) { return std::clamp(6400 / m, 16, 128); }
 void RunBatched(const BifurcationSpec& s, const Block& b, BifurcationResult& r) {
   internal::Lanes L;
   L.used = b.count;
-  L.n = (b.count + internal::kGroup - 1) / internal::kGroup * internal::kGroup;  // zero padding
+  L.n = (b.count + internal::kLaneMultiple - 1) / internal::kLaneMultiple *
+        internal::kLaneMultiple;  // zero padding
   bool self = true, delay = false, coupled = false;
   for (int l = 0; l < b.count; ++l) {
     const size_t item = b.first + static_cast<size_t>(l);

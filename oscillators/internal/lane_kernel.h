@@ -14,13 +14,16 @@
 
 namespace shoal::osc::internal {
 
-/// Lanes are advanced in groups of this many (two AVX2 vectors): Lanes::n must be a multiple.
-inline constexpr int kGroup = 8;
+/// Lanes are advanced in groups of kGroup (one AVX2 vector), kLaneMultiple / kGroup groups
+/// interleaved to hide the latency of the coupling sum: Lanes::n must be a multiple of
+/// kLaneMultiple.
+inline constexpr int kGroup = 4;
+inline constexpr int kLaneMultiple = 8;
 
 /// Lane data, layout [device j * n + lane l].
 struct Lanes {
   int m = 0;                           // devices per item
-  int n = 0;                           // lanes, a multiple of kGroup (padding lanes: all zero)
+  int n = 0;                           // lanes, a multiple of kLaneMultiple (padding: all zero)
   int used = 0;                        // lanes with output (<= n); the rest are padding
   std::vector<double> alpha, g, x, p1, p2;  // m * n
   std::vector<double> k3, k4;               // n

@@ -3,6 +3,7 @@ shoal_add_test(shoal_engine_tests
   SOURCES
     hydrodynamics_test.cc
     body_world_test.cc
+    scene_bodies_test.cc
     motion_script_test.cc
     event_queue_test.cc
     hardware_chain_test.cc

@@ -139,6 +139,39 @@ TEST(SceneLoader, UnknownEnumNameSuggestsTheClosestName) {
   EXPECT_THAT(e, HasSubstr("Allowed: \"auto\", \"cholmod\", \"pfmg\"."));
 }
 
+TEST(SceneLoader, CouplingDefaultsToTheHardwareChainAndMeanReduction) {
+  const SceneSpec s = ParseScene(kBase, "base.toml");
+  EXPECT_EQ(s.field.coupling, CouplingModel::kHardware);
+  EXPECT_EQ(s.field.reduction, PerDipoleReduction::kMeanOverReceivers);
+}
+
+TEST(SceneLoader, PerDipoleCouplingAndReductionAreReadFromTheFieldTable) {
+  const SceneSpec s =
+      ParseScene("[field]\ncoupling = \"per-dipole\"\nreduction = \"max\"\n", "f.toml");
+  EXPECT_EQ(s.field.coupling, CouplingModel::kPerDipole);
+  EXPECT_EQ(s.field.reduction, PerDipoleReduction::kMaxOverReceivers);
+}
+
+TEST(SceneLoader, UnknownCouplingModelSuggestsTheClosestName) {
+  const std::string e = ErrorOf("[field]\ncoupling = \"per_dipole\"\n");
+  EXPECT_THAT(e, HasSubstr("bad.toml:2:12:"));
+  EXPECT_THAT(e, HasSubstr("did you mean \"per-dipole\"?"));
+  EXPECT_THAT(e, HasSubstr("Allowed: \"hardware\", \"matrix\", \"per-dipole\"."));
+}
+
+TEST(SceneLoader, UnknownReductionSuggestsTheClosestName) {
+  const std::string e = ErrorOf("[field]\ncoupling = \"per-dipole\"\nreduction = \"maen\"\n");
+  EXPECT_THAT(e, HasSubstr("bad.toml:3:13:"));
+  EXPECT_THAT(e, HasSubstr("did you mean \"mean\"?"));
+  EXPECT_THAT(e, HasSubstr("Allowed: \"mean\", \"max\"."));
+}
+
+TEST(SceneLoader, ReductionWithoutPerDipoleCouplingIsRejectedAtTheReductionKey) {
+  const std::string e = ErrorOf("[field]\ncoupling = \"matrix\"\nreduction = \"max\"\n");
+  EXPECT_THAT(e, HasSubstr("bad.toml:3:13:"));
+  EXPECT_THAT(e, HasSubstr("reduction applies to coupling = \"per-dipole\" only"));
+}
+
 // ---- Ranges --------------------------------------------------------------------------------
 
 TEST(SceneLoader, OutOfRangeNamesValueUnitAndAllowedRange) {
@@ -588,6 +621,8 @@ tolerance = 1e-9
 resolve_distance = 0.003
 resolve_every = 7
 interpolate = false
+coupling = "per-dipole"
+reduction = "max"
 
 [[auv]]
 name = "A1"
@@ -794,6 +829,8 @@ TEST(SceneLoader, RoundTripKeepsNonDefaultValues) {
   EXPECT_EQ(s.bodies[0].motion.stop_time, 2.0);
   EXPECT_TRUE(s.bodies[4].motion.force_in_body_frame);
   EXPECT_EQ(s.bodies[4].velocity.x(), 0.01);
+  EXPECT_EQ(s.field.coupling, CouplingModel::kPerDipole);
+  EXPECT_EQ(s.field.reduction, PerDipoleReduction::kMaxOverReceivers);
 }
 
 TEST(SceneLoader, CirclingBodyStartsOnItsCircleWhenPositionIsOmitted) {

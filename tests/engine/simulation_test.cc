@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include "engine/run_output.h"
 #include "engine/run_summary.h"
@@ -213,6 +216,90 @@ TEST(Simulation, CompleteRunRemovesTheMarker) {
   EXPECT_TRUE(std::filesystem::exists(dir / "scene.resolved.toml"));
 }
 
+// `text` with `keys` added to its [field] table.
+std::string WithCoupling(std::string text, const std::string& keys) {
+  const std::string header = "[field]\n";
+  const size_t pos = text.find(header);
+  EXPECT_NE(pos, std::string::npos);
+  text.insert(pos + header.size(), keys);
+  return text;
+}
+
+// The largest |a - b| over the received values of device `i`, and the largest |b|.
+std::pair<double, double> ReceivedDifference(const RunResult& a, const RunResult& b, int i) {
+  EXPECT_EQ(a.devices[i].received.size(), b.devices[i].received.size());
+  double worst = 0, scale = 0;
+  for (size_t k = 0; k < std::min(a.devices[i].received.size(), b.devices[i].received.size());
+       ++k) {
+    worst = std::max(worst, std::abs(a.devices[i].received[k] - b.devices[i].received[k]));
+    scale = std::max(scale, std::abs(b.devices[i].received[k]));
+  }
+  return {worst, scale};
+}
+
+TEST(Simulation, PerDipoleCouplingOfTwoDevicesEqualsTheMatrixForEitherReduction) {
+  // With one receiver besides the emitter itself, g^j = g_ij for both reductions (mean of one
+  // value, largest of one value), so eq:coupl121 is the full matrix coupling.
+  const std::string text = TwoDeviceScene("");
+  const RunResult matrix = RunText(WithCoupling(text, "coupling = \"matrix\"\n"));
+  ASSERT_EQ(matrix.status, RunStatus::kComplete) << matrix.message;
+  for (const char* reduction : {"mean", "max"}) {
+    const RunResult per_dipole = RunText(WithCoupling(
+        text, std::string("coupling = \"per-dipole\"\nreduction = \"") + reduction + "\"\n"));
+    ASSERT_EQ(per_dipole.status, RunStatus::kComplete) << per_dipole.message;
+    for (int i = 0; i < 2; ++i) {
+      const auto [worst, scale] = ReceivedDifference(per_dipole, matrix, i);
+      constexpr double kRoundOff = 1e-12;  // same sums, same order: round-off only
+      EXPECT_LE(worst, kRoundOff * scale) << reduction << " device " << i;
+      EXPECT_GT(scale, 0.0);
+    }
+  }
+}
+
+TEST(Simulation, MatrixCouplingKeyChangesTheReceivedSignal) {
+  // Guards the key being read at all: the default hardware chain (high-pass, noise, offset,
+  // ADC) reads differently from the ideal matrix coupling.
+  const std::string text = TwoDeviceScene("");
+  const RunResult hw = RunText(text);
+  const RunResult matrix = RunText(WithCoupling(text, "coupling = \"matrix\"\n"));
+  ASSERT_EQ(hw.status, RunStatus::kComplete) << hw.message;
+  ASSERT_EQ(matrix.status, RunStatus::kComplete) << matrix.message;
+  const auto [worst, scale] = ReceivedDifference(hw, matrix, 1);
+  EXPECT_GT(worst, 1e-3 * scale);
+}
+
+TEST(Simulation, K1OffsetActsExactlyAsAShiftOfAGivenK1) {
+  // k1 = 0.25 with k1_offset = 0.125 runs bitwise like k1 = 0.375 (binary-exact sums), and
+  // unlike k1 = 0.25 (so the comparison can fail).
+  const RunResult shifted = RunText(TwoDeviceScene("", "k2 = 0.3, k1 = 0.25, k1_offset = 0.125"));
+  const RunResult direct = RunText(TwoDeviceScene("", "k2 = 0.3, k1 = 0.375"));
+  const RunResult plain = RunText(TwoDeviceScene("", "k2 = 0.3, k1 = 0.25"));
+  ASSERT_EQ(shifted.status, RunStatus::kComplete) << shifted.message;
+  ASSERT_EQ(direct.status, RunStatus::kComplete) << direct.message;
+  ASSERT_EQ(plain.status, RunStatus::kComplete) << plain.message;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(shifted.devices[i].x, direct.devices[i].x) << "device " << i;
+    EXPECT_EQ(shifted.devices[i].k1_positive, 0.375);
+    EXPECT_NE(shifted.devices[i].x, plain.devices[i].x) << "device " << i;
+  }
+}
+
+TEST(Simulation, K1OffsetIsAddedToTheSelfCalibratedK1) {
+  // Self-calibration does not depend on the offset (same seed, same geometry); the k1 in use
+  // is the calibrated one plus the offset, for each sign.
+  constexpr double kOffset = 0.01;
+  const RunResult base = RunText(TwoDeviceScene("", "k2 = 0.3"));
+  const RunResult shifted = RunText(TwoDeviceScene("", "k2 = 0.3, k1_offset = 0.01"));
+  ASSERT_EQ(base.status, RunStatus::kComplete) << base.message;
+  ASSERT_EQ(shifted.status, RunStatus::kComplete) << shifted.message;
+  constexpr double kRoundOff = 1e-14;  // one addition: a few ulp of a k1 of order 1
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_GT(base.devices[i].calibrations, 0) << "device " << i;
+    EXPECT_NEAR(shifted.devices[i].k1_positive - base.devices[i].k1_positive, kOffset, kRoundOff);
+    EXPECT_NEAR(shifted.devices[i].k1_negative - base.devices[i].k1_negative, kOffset, kRoundOff);
+  }
+}
+
 TEST(Simulation, IdealMatrixCouplingMatchesTheSmallSignalGainOfTheChain) {
   // Without filter, noise, offset and ADC, and with a symmetric amplifier, the hardware chain
   // is linear: its reading equals the matrix coupling's sum_j g_ij xi^o_j.
@@ -224,9 +311,7 @@ TEST(Simulation, IdealMatrixCouplingMatchesTheSmallSignalGainOfTheChain) {
     text.insert(pos, hw);
     pos += hw.size() + 14;
   }
-  RunOptions matrix;
-  matrix.coupling = CouplingModel::kMatrix;
-  const RunResult a = RunText(text), b = RunText(text, matrix);
+  const RunResult a = RunText(text), b = RunText(WithCoupling(text, "coupling = \"matrix\"\n"));
   ASSERT_EQ(a.status, RunStatus::kComplete) << a.message;
   ASSERT_EQ(b.status, RunStatus::kComplete) << b.message;
   ASSERT_EQ(a.devices[1].received.size(), b.devices[1].received.size());

@@ -7,11 +7,13 @@ set(SHOAL_FIELD_TEST_SOURCES
   shape_test.cc
   conductivity_map_test.cc
   cholmod_solver_test.cc
+  cholmod_weak_cell_test.cc
   pfmg_solver_test.cc
   solver_strategy_test.cc
   bar_resistor_test.cc
   reciprocity_test.cc
   smooth_motion_test.cc
+  moving_box_test.cc
   bad_geometry_test.cc
   vti_writer_test.cc
   self_resistance_2d_test.cc
