@@ -14,9 +14,9 @@ namespace shoal::osc::internal {
 namespace LANE_KERNEL_NS {
 
 // The vector helpers below are always inlined within the including translation unit (one of
-// lane_kernel_{baseline,avx2}.cc, with a namespace of its own), so GCC's note that 64-byte
-// vector arguments change the ABI does not apply; it is reported at the end of the unit, hence
-// disabled for the rest of it.
+// lane_kernel_{baseline,avx2}.cc, with a namespace of its own), so GCC's note that 32-byte
+// vector arguments change the ABI without AVX (the baseline build) does not apply; it is
+// reported at the end of the unit, hence disabled for the rest of it.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 // kGroup doubles as one GCC vector (split into AVX2 or SSE2 registers by the compiler); every
