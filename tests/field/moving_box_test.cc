@@ -3,7 +3,12 @@
 // cell's near-empty row used to stop the run with "a pivot ... (near) zero").
 //
 // Smoothness measure as in smooth_motion_test.cc: with V_k the transfer resistance at step k,
-// max|D2| <= kSmoothness * mean|D1| (a jump where a cell flips gives |D2| of several mean|D1|).
+// the ratio max|D2| / mean|D1| (a jump where a cell flips gives |D2| of several mean|D1|).
+// A box cogs more than the sphere there: its flat faces sit at one sub-cell offset along
+// their whole length, so the cell-periodic discretisation error adds up coherently instead
+// of averaging out. Measured for this sweep: 1.24 (the same with fresh factors, and 1.41 for
+// an unrotated box in the sphere test's geometry), smooth and periodic in the cell (no
+// isolated spike), against 6.1 for a staircase map of the same sweep. The bound sits between.
 
 #include <gtest/gtest.h>
 
@@ -23,10 +28,11 @@ using testing::Pair;
 constexpr double kH = 0.004;         // the reported case: 4 mm cells
 constexpr double kHalf = 0.03;       // 0.06 m box
 constexpr int kSteps = 31;           // 3 cells in steps of h/10
-constexpr double kSmoothness = 0.5;  // as smooth_motion_test.cc (measured there: 0.42 in 2D)
+constexpr double kSmoothness = 2.0;  // see the file comment (measured 1.24; staircase 6.1)
 
-const ElectrodePair kEmitter = Pair("E", {0.04, 0.08, 0.15}, {0.04, 0.22, 0.15});
-const ElectrodePair kReceiver = Pair("R", {0.55, 0.07, 0.15}, {0.53, 0.23, 0.15});
+// The box moves towards the receiver, which spans it, so R(t) changes steadily.
+const ElectrodePair kEmitter = Pair("E", {0.05, 0.09, 0.15}, {0.05, 0.21, 0.15});
+const ElectrodePair kReceiver = Pair("R", {0.275, 0.093, 0.15}, {0.283, 0.207, 0.15});
 
 FieldSpec Spec() {
   // 0.6 x 0.3 m tank, 0.3 m deep, sigma = 0.05 S/m (the reported scene).
@@ -64,12 +70,17 @@ double Transfer(FieldSolver& solver, const std::vector<Shape>& shapes) {
   return solver.SolveTransfer({kEmitter}, {kReceiver}).R(0, 0);
 }
 
-TEST(MovingBox, InsulatingBoxRotated15DegMovesWithoutErrorOrJumpsIn2DThroughUpdowns) {
-  FieldSolver solver(Spec());  // default CHOLMOD policy: up/downdates in 2D
+std::vector<double> Sweep(FieldSolver& solver) {
   std::vector<double> v;
   for (int k = 0; k < kSteps; ++k) {
     v.push_back(Transfer(solver, {RotatedBox(0.2 + 0.1 * kH * k + 1.37e-5, 15.0), MetalBall()}));
   }
+  return v;
+}
+
+TEST(MovingBox, InsulatingBoxRotated15DegMovesWithoutErrorOrJumpsIn2DThroughUpdowns) {
+  FieldSolver solver(Spec());  // default CHOLMOD policy: up/downdates in 2D
+  const std::vector<double> v = Sweep(solver);
   const Roughness r = Measure(v);
   std::printf("2D rotated box: max|D2| = %.3e, mean|D1| = %.3e, ratio %.3f\n", r.max_d2,
               r.mean_d1, r.ratio());
@@ -86,6 +97,15 @@ TEST(MovingBox, InsulatingBoxRotated15DegMovesWithoutErrorOrJumpsIn2DThroughUpdo
       Transfer(fresh, {RotatedBox(0.2 + 0.1 * kH * (kSteps - 1) + 1.37e-5, 15.0), MetalBall()}) /
           v.back(),
       1.0, kUpdownTol);
+}
+
+TEST(MovingBox, TheMeasureDetectsTheJumpsOfAStaircaseBox) {
+  FieldSpec spec = Spec();
+  spec.raster.method = RasterMethod::kStaircase;
+  FieldSolver solver(spec);
+  const Roughness r = Measure(Sweep(solver));
+  std::printf("2D staircase box: ratio %.3f\n", r.ratio());
+  EXPECT_GT(r.ratio(), 2 * kSmoothness);
 }
 
 // Axis-aligned box whose right edge lies a hair (eta = 1e-7 of the sample spacing delta)

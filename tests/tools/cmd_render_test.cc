@@ -41,7 +41,7 @@ TEST(RenderCommand, MapAfterOneStepHasRequestedSizeAndMetadata) {
   EXPECT_EQ(png.image.width, 400);
   EXPECT_EQ(png.image.height, 300);
   EXPECT_EQ(png.metadata.at("quantity"), "phi");  // "potential" is the alias of phi
-  EXPECT_EQ(png.metadata.at("time"), kOneStep);   // time printed with %.6g
+  EXPECT_EQ(png.metadata.at("time"), std::string(kOneStep) + " s");  // %.6g and the unit
 }
 
 TEST(RenderCommand, FieldQuantityAliasIsRecordedAsE) {
@@ -51,7 +51,7 @@ TEST(RenderCommand, FieldQuantityAliasIsRecordedAsE) {
             0);
   const render::DecodedPng png = render::ReadPng(out);
   EXPECT_EQ(png.metadata.at("quantity"), "E");
-  EXPECT_EQ(png.metadata.at("time"), "0");
+  EXPECT_EQ(png.metadata.at("time"), "0 s");
 }
 
 TEST(RenderCommand, ThreeDimensionalSliceWithIsolinesAndArrows) {
