@@ -25,7 +25,9 @@ trap 'rm -f "$json" "$strategy"' EXIT
 if [ -n "${FIELD_BENCH_JSON:-}" ]; then
   cp "$FIELD_BENCH_JSON" "$json"
 else
-  SHOAL_BENCH_BIG=1 timeout 3600 "$bench" --benchmark_filter="${FIELD_BENCH_FILTER:-.}" \
+  # SHOAL_BENCH_BIG=0 leaves out 1024^2, 64^3 and 128^3 (a quicker report).
+  if [ "${SHOAL_BENCH_BIG:-1}" = "1" ]; then export SHOAL_BENCH_BIG=1; else unset SHOAL_BENCH_BIG; fi
+  timeout 3600 "$bench" --benchmark_filter="${FIELD_BENCH_FILTER:-.}" \
     --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json >/dev/null
 fi
 

@@ -735,7 +735,10 @@ struct Simulation::Impl {
       case EventAction::kDeviceOn: SwitchOn(d, t); break;
       case EventAction::kDeviceOff: SwitchOff(d, t); break;
       case EventAction::kMirrorOn:
+        // "The mirror device D1 is turned on" (fig:3DevMirror): a mirror that is switched off
+        // is switched on as well, then reflects from this instant.
         d.mirror_active = true;
+        if (!d.on) SwitchOn(d, t);
         if (d.on) result.devices[i].mirror_gain = MirrorGain(d, t);
         break;
       case EventAction::kMirrorOff:

@@ -24,6 +24,7 @@
 #include "render/slice_scene.h"
 #include "render/time_series_plot.h"
 #include "tools/command_registry.h"
+#include "tools/render_bridge.h"
 
 namespace shoal::tools {
 namespace {
@@ -37,31 +38,6 @@ extern "C" void OnSignal(int sig) {
 }
 
 using engine::FieldSnapshot;
-
-// Field-side shape -> render body (render's capsule/cylinder axis is body x, field's is z).
-render::Body3D ToRenderBody(const field::Shape& s, render::BodyKind kind) {
-  render::Body3D b;
-  b.name = s.name;
-  b.kind = kind;
-  Eigen::Matrix3d r = s.R_WB;
-  switch (s.kind) {
-    case field::ShapeKind::kSphere: b.shape = render::ShapeKind::kSphere; break;
-    case field::ShapeKind::kBox: b.shape = render::ShapeKind::kBox; break;
-    case field::ShapeKind::kCapsule: b.shape = render::ShapeKind::kCapsule; break;
-    case field::ShapeKind::kCylinder: b.shape = render::ShapeKind::kCylinder; break;
-  }
-  if (s.kind == field::ShapeKind::kCapsule || s.kind == field::ShapeKind::kCylinder) {
-    r = r * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix().transpose();
-  }
-  for (int a = 0; a < 3; ++a) {
-    b.p_W[a] = s.p_W[a];
-    b.half_extents[a] = s.half_extents[a];
-    for (int c = 0; c < 3; ++c) b.R_WB[3 * a + c] = r(a, c);
-  }
-  b.radius = s.radius;
-  b.half_length = s.half_length;
-  return b;
-}
 
 // Renders field maps from engine snapshots; counts what it wrote.
 class MapRenderer : public engine::RunObserver {
@@ -107,88 +83,41 @@ class MapRenderer : public engine::RunObserver {
 
  private:
   void Write(const FieldSnapshot& s, const engine::FieldMapSpec* spec) {
-    const field::Grid& g = *s.grid;
-    const field::CellFields* fields = s.fields;
+    // A map of one device's unit drive replaces the superposed field.
+    FieldSnapshot chosen = s;
     if (spec && !spec->device.empty()) {
-      fields = nullptr;
+      chosen.fields = nullptr;
       for (const auto& [name, f] : s.unit_fields) {
-        if (name == spec->device) fields = f;
+        if (name == spec->device) chosen.fields = f;
       }
     }
-    if (!fields) return;
+    if (!chosen.fields) return;
     const engine::FieldQuantity q = spec ? spec->quantity : engine::FieldQuantity::kPotential;
-    render::ScalarField3D f3;
-    f3.nx = g.nx;
-    f3.ny = g.ny;
-    f3.nz = g.nz;
-    f3.x0 = g.origin_W.x();
-    f3.y0 = g.origin_W.y();
-    f3.z0 = g.origin_W.z();
-    f3.dx = f3.dy = g.h;
-    f3.dz = g.is_2d() ? g.sheet_depth : g.h;
-    f3.values.resize(g.num_cells());
-    for (int64_t c = 0; c < g.num_cells(); ++c) {
-      const bool dropped = s.map->system.active[c] == 0;
-      double v = 0;
-      switch (q) {
-        case engine::FieldQuantity::kPotential: v = fields->phi[c]; break;
-        case engine::FieldQuantity::kFieldMagnitude: v = fields->E.col(c).norm(); break;
-        case engine::FieldQuantity::kCurrentDensity: v = fields->J.col(c).norm(); break;
-      }
-      f3.values[c] = dropped ? std::numeric_limits<double>::quiet_NaN() : v;
-    }
+    const render::Quantity rq =
+        q == engine::FieldQuantity::kPotential        ? render::Quantity::kPotential
+        : q == engine::FieldQuantity::kFieldMagnitude ? render::Quantity::kFieldMagnitude
+                                                      : render::Quantity::kCurrentDensity;
     render::SliceAxis axis = render::SliceAxis::kZ;
     double coordinate = 0.0;
-    if (spec && !g.is_2d()) {
-      axis = spec->slice_axis == 'x' ? render::SliceAxis::kX
+    if (spec && !s.grid->is_2d()) {
+      axis = spec->slice_axis == 'x'   ? render::SliceAxis::kX
              : spec->slice_axis == 'y' ? render::SliceAxis::kY
                                        : render::SliceAxis::kZ;
       coordinate = spec->slice_position;
     }
-    render::ScalarField2D f2;
-    if (g.is_2d()) {
-      f2.nx = g.nx;
-      f2.ny = g.ny;
-      f2.x0 = f3.x0;
-      f2.y0 = f3.y0;
-      f2.dx = f2.dy = g.h;
-      f2.values.assign(f3.values.begin(), f3.values.end());
-    } else {
-      f2 = render::ExtractSlice(f3, axis, coordinate);
-    }
-    render::Scene3D scene3;
-    scene3.name = scene_.title.empty() ? scene_.source : scene_.title;
-    scene3.time = s.time;
-    for (int a = 0; a < 3; ++a) {
-      scene3.tank_lo[a] = g.origin_W[a];
-      scene3.tank_hi[a] = g.origin_W[a] + g.size()[a];
-    }
-    for (const field::Shape& sh : *s.shapes) {
-      const int b = scene_.FindBody(sh.name);
-      const bool auv = b >= 0 && scene_.bodies[b].kind == engine::BodyKind::kAuv;
-      scene3.bodies.push_back(ToRenderBody(sh, auv ? render::BodyKind::kAuv : render::BodyKind::kObstacle));
-    }
-    for (const engine::ElectrodeMarker& e : s.electrodes) {
-      scene3.electrodes.push_back({{e.plus_W.x(), e.plus_W.y(), e.plus_W.z()}, +1, e.device});
-      scene3.electrodes.push_back({{e.minus_W.x(), e.minus_W.y(), e.minus_W.z()}, -1, e.device});
-    }
-    const double plane = g.is_2d() ? g.origin_W.z() + 0.5 * g.sheet_depth : coordinate;
-    const render::SliceScene slice =
-        render::MakeSliceScene(scene3, axis, plane, g.is_2d() ? 1e9 : 2 * g.h);
+    const FrameSlice slice = SliceFrame(CaptureFrame(scene_, chosen, rq), axis, coordinate);
     render::FieldMapOptions o;
     if (spec) {
       o.width = spec->width;
       o.height = std::max(150, static_cast<int>(spec->width * 0.75));
       o.isolines = spec->isolines;
     }
-    o.quantity = q == engine::FieldQuantity::kPotential       ? render::Quantity::kPotential
-                 : q == engine::FieldQuantity::kFieldMagnitude ? render::Quantity::kFieldMagnitude
-                                                               : render::Quantity::kCurrentDensity;
+    o.quantity = rq;
     char name[96];
     std::snprintf(name, sizeof name, "field_%s_t%.4f%s%s.png", s.reason.c_str(), s.time,
                   spec && !spec->device.empty() ? "_" : "",
                   spec ? spec->device.c_str() : "");
-    render::WriteFieldMapPng(*renderer_, dir_ / name, f2, slice, o);
+    render::WriteFieldMapPng(*renderer_, dir_ / name, slice.field, slice.overlay, o);
     ++maps_;
   }
 

@@ -27,6 +27,11 @@ shoal_add_test(shoal_batch_tests
           ${SHOAL_BATCH_SOURCES}
   LIBS ${SHOAL_BATCH_LIBS})
 
+# Shipped sweep files plan, and their point scenes pass the engine's loader.
+shoal_add_test(shoal_shipped_sweeps_tests
+  SOURCES shipped_sweeps_test.cc ${SHOAL_BATCH_SOURCES}
+  LIBS ${SHOAL_BATCH_LIBS} shoal_scene)
+
 # The interrupt flag is process-wide: its test has a program of its own.
 shoal_add_test(shoal_batch_interrupt_tests
   SOURCES interrupt_test.cc ${SHOAL_BATCH_SOURCES}

@@ -24,7 +24,9 @@ using ::testing::HasSubstr;
 std::vector<std::string> ShippedScenes() {
   std::vector<std::string> paths;
   for (const auto& entry : fs::recursive_directory_iterator("scenes"))
-    if (entry.is_regular_file() && entry.path().extension() == ".toml")
+    // scenes/sweeps/ holds sweep files for `shoal batch` (tests/batch/shipped_sweeps_test.cc).
+    if (entry.is_regular_file() && entry.path().extension() == ".toml" &&
+        entry.path().generic_string().rfind("scenes/sweeps/", 0) != 0)
       paths.push_back(entry.path().generic_string());
   std::sort(paths.begin(), paths.end());
   return paths;
