@@ -166,8 +166,8 @@ int RunMpi(const BatchOptions& o, int cores) {
         return plan;
       },
       pool,
-      [&](size_t todo, size_t skipped) {
-        return std::make_unique<Progress>(todo, skipped, isatty(STDERR_FILENO) != 0);
+      [&](size_t pending, size_t skipped) {
+        return std::make_unique<Progress>(pending, skipped, isatty(STDERR_FILENO) != 0);
       });
   if (outcome.interrupt_signal) session.Abandon();
   if (session.rank() != 0) {
@@ -221,12 +221,12 @@ int RunBatch(const BatchOptions& o) {
                  r.status == RunStatus::kComplete ? "complete" : "to run");
     }
     fmt::print(stderr, "batch: {} runs valid, {} to run\n", plan.manifest.runs.size(),
-               plan.todo.size());
+               plan.pending.size());
     return 0;
   }
   const int jobs = o.jobs > 0 ? o.jobs : cores;
   RunPool pool(MakeRunnerConfig(jobs, o.threads_per_run, cores), jobs);
-  Progress progress(plan.todo.size(), plan.manifest.runs.size() - plan.todo.size(),
+  Progress progress(plan.pending.size(), plan.manifest.runs.size() - plan.pending.size(),
                     isatty(STDERR_FILENO) != 0);
   const BatchOutcome outcome = RunBatchLocal(plan, pool, progress);
   Report(plan.manifest, o.output, outcome, &progress);

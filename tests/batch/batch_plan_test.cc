@@ -97,7 +97,7 @@ TEST(PlanBatch, ResumeSkipsRunsFinishedForTheSameScene) {
   TempDir tmp;
   WriteText(tmp.path() / "sweep.toml", kSweep);
   BatchPlan first = PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
-  EXPECT_EQ(first.todo.size(), 6u);
+  EXPECT_EQ(first.pending.size(), 6u);
   FinishRun(first, 0);
   FinishRun(first, 3);
   // Run 4 was running when the batch died: its record says "running".
@@ -107,7 +107,7 @@ TEST(PlanBatch, ResumeSkipsRunsFinishedForTheSameScene) {
 
   const BatchPlan second =
       PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
-  EXPECT_EQ(second.todo, (std::vector<size_t>{1, 2, 4, 5}));
+  EXPECT_EQ(second.pending, (std::vector<size_t>{1, 2, 4, 5}));
   EXPECT_EQ(second.manifest.runs[0].status, RunStatus::kComplete);
   EXPECT_EQ(second.manifest.runs[4].status, RunStatus::kInterrupted);
 }
@@ -123,7 +123,7 @@ TEST(PlanBatch, ChangedSceneIsNotMistakenForAFinishedRun) {
   WriteText(tmp.path() / "sweep.toml", changed);
   const BatchPlan second =
       PlanBatch(tmp.path() / "sweep.toml", tmp.path() / "out", Shard{}, nullptr);
-  EXPECT_EQ(second.todo.size(), 6u);
+  EXPECT_EQ(second.pending.size(), 6u);
   EXPECT_NE(second.manifest.runs[0].scene_hash, first.manifest.runs[0].scene_hash);
   ASSERT_EQ(second.stale_dirs.size(), 1u);
   EXPECT_EQ(second.stale_dirs[0].filename(), first.manifest.runs[0].dir);
@@ -137,7 +137,7 @@ TEST(RunBatchLocal, FailingRunsAreRecordedAndTheBatchGoesOn) {
   config.command = {"/bin/sh", "-c", "echo 'cannot solve' >&2; exit 3", "sh"};
   RunPool pool(config, 2);
   std::FILE* sink = std::fopen("/dev/null", "w");
-  Progress progress(plan.todo.size(), 0, false, sink);
+  Progress progress(plan.pending.size(), 0, false, sink);
   const BatchOutcome outcome = RunBatchLocal(plan, pool, progress, 0.0);
   std::fclose(sink);
   EXPECT_EQ(outcome.complete, 0u);

@@ -43,7 +43,7 @@ values = [1.0, 2.0, 3.0]
     ::kill(::getpid(), SIGTERM);
   });
   std::FILE* sink = std::fopen("/dev/null", "w");
-  Progress progress(plan.todo.size(), 0, false, sink);
+  Progress progress(plan.pending.size(), 0, false, sink);
   const auto t0 = std::chrono::steady_clock::now();
   const BatchOutcome outcome = RunBatchLocal(plan, pool, progress, 0.0);
   const double seconds =

@@ -42,7 +42,7 @@ TEST(ShippedSweeps, EveryPointSceneLoads) {
                                      });
     EXPECT_GT(plan.manifest.runs.size(), 0u) << path;
     EXPECT_EQ(static_cast<size_t>(validated), plan.manifest.runs.size()) << path;
-    EXPECT_EQ(plan.todo.size(), plan.manifest.runs.size()) << path;
+    EXPECT_EQ(plan.pending.size(), plan.manifest.runs.size()) << path;
   }
 }
 

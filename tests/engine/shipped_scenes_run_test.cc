@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/engine/shipped_scene_paths.h"
+
 #include "engine/scene_loader.h"
 #include "engine/simulation.h"
 
@@ -18,16 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> ShippedScenes() {
-  std::vector<std::string> paths;
-  for (const auto& entry : fs::recursive_directory_iterator("scenes"))
-    // scenes/sweeps/ holds sweep files for `shoal batch` (tests/batch/shipped_sweeps_test.cc).
-    if (entry.is_regular_file() && entry.path().extension() == ".toml" &&
-        entry.path().generic_string().rfind("scenes/sweeps/", 0) != 0)
-      paths.push_back(entry.path().generic_string());
-  std::sort(paths.begin(), paths.end());
-  return paths;
-}
+std::vector<std::string> ShippedScenes() { return test_paths::ShippedScenePaths(); }
 
 // The scene cut to `end` seconds: later events, field-map times and plot windows dropped.
 SceneSpec Shortened(SceneSpec s, double end) {

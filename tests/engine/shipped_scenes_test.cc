@@ -11,6 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/engine/shipped_scene_paths.h"
+
 #include "engine/scene_loader.h"
 #include "engine/scene_writer.h"
 
@@ -20,17 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-// Tests run with the repository root as the working directory (tests/CMakeLists.txt).
-std::vector<std::string> ShippedScenes() {
-  std::vector<std::string> paths;
-  for (const auto& entry : fs::recursive_directory_iterator("scenes"))
-    // scenes/sweeps/ holds sweep files for `shoal batch` (tests/batch/shipped_sweeps_test.cc).
-    if (entry.is_regular_file() && entry.path().extension() == ".toml" &&
-        entry.path().generic_string().rfind("scenes/sweeps/", 0) != 0)
-      paths.push_back(entry.path().generic_string());
-  std::sort(paths.begin(), paths.end());
-  return paths;
-}
+std::vector<std::string> ShippedScenes() { return test_paths::ShippedScenePaths(); }
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);

@@ -129,7 +129,7 @@ BatchPlan PlanBatch(const std::filesystem::path& sweep_file,
         record.signal = previous->signal;
         record.error = previous->error;
       }
-      plan.todo.push_back(pos);
+      plan.pending.push_back(pos);
     }
   }
   std::error_code ec;

@@ -24,7 +24,7 @@ struct BatchPlan {
   std::filesystem::path results_dir;              ///< absolute
   Manifest manifest;                              ///< header and this shard's runs, by index
   std::vector<std::string> scene_texts;           ///< parallel to manifest.runs
-  std::vector<size_t> todo;                       ///< positions in manifest.runs still to run
+  std::vector<size_t> pending;                    ///< positions in manifest.runs still to run
   std::vector<std::filesystem::path> stale_dirs;  ///< older folders of these indices (other hash)
 
   /// The job for manifest.runs[position].

@@ -38,10 +38,10 @@ BatchOutcome RunBatchLocal(BatchPlan& plan,
 
   size_t next = 0;
   int signal = 0;
-  while (next < plan.todo.size() || pool.running() > 0) {
+  while (next < plan.pending.size() || pool.running() > 0) {
     if ((signal = PendingInterrupt()) != 0) break;
-    while (next < plan.todo.size() && pool.free_slots() > 0) {
-      RunJob job = plan.Job(plan.todo[next++]);
+    while (next < plan.pending.size() && pool.free_slots() > 0) {
+      RunJob job = plan.Job(plan.pending[next++]);
       plan.manifest.runs[plan.Position(job.record.index)].status = RunStatus::kRunning;
       pool.Start(std::move(job));
       dirty = true;

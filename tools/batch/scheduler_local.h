@@ -22,7 +22,7 @@ int ExitCode(const BatchOutcome& outcome);
 /// Counts complete and not complete runs of `plan`.
 BatchOutcome CountOutcome(const BatchPlan& plan, int interrupt_signal);
 
-/// Executes plan.todo with `pool` (removing plan.stale_dirs first), updating plan.manifest,
+/// Executes plan.pending with `pool` (removing plan.stale_dirs first), updating plan.manifest,
 /// rewriting manifest.json at most once per `manifest_interval` seconds and at the end, when
 /// results.csv is written too. Stops early (interrupting the running runs) when
 /// PendingInterrupt() becomes non-zero.

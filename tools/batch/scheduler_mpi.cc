@@ -85,11 +85,11 @@ BatchOutcome Master(MpiSession& session,
 
   size_t next = 0;
   int signal = 0;
-  while (next < plan.todo.size() || pool.running() > 0 || !outstanding.empty() || !all_answered()) {
+  while (next < plan.pending.size() || pool.running() > 0 || !outstanding.empty() || !all_answered()) {
     if ((signal = PendingInterrupt()) != 0) break;
     bool idle = true;
-    while (next < plan.todo.size() && pool.free_slots() > 0) {
-      RunJob job = plan.Job(plan.todo[next++]);
+    while (next < plan.pending.size() && pool.free_slots() > 0) {
+      RunJob job = plan.Job(plan.pending[next++]);
       plan.manifest.runs[plan.Position(job.record.index)].status = RunStatus::kRunning;
       pool.Start(std::move(job));
       idle = false;
@@ -108,8 +108,8 @@ BatchOutcome Master(MpiSession& session,
       if (status.MPI_TAG == kTagRequest) {
         slots[w] = std::stoi(text);
         ++requests[w];
-        if (next < plan.todo.size()) {
-          RunJob job = plan.Job(plan.todo[next++]);
+        if (next < plan.pending.size()) {
+          RunJob job = plan.Job(plan.pending[next++]);
           plan.manifest.runs[plan.Position(job.record.index)].status = RunStatus::kRunning;
           outstanding[job.record.index] = w;
           SendText(EncodeJob(job), w, kTagAssign);
@@ -239,8 +239,8 @@ BatchOutcome RunBatchMpi(
   }
   if (session.rank() != 0) return Worker(pool);
   try {
-    const size_t skipped = plan->manifest.runs.size() - plan->todo.size();
-    std::unique_ptr<Progress> progress = make_progress(plan->todo.size(), skipped);
+    const size_t skipped = plan->manifest.runs.size() - plan->pending.size();
+    std::unique_ptr<Progress> progress = make_progress(plan->pending.size(), skipped);
     return Master(session, *plan, pool, *progress, manifest_interval);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "shoal batch: rank 0 failed: %s\n", e.what());
