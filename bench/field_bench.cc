@@ -1,6 +1,7 @@
 // Field solver benchmarks: assembly, CHOLMOD analysis/factorisation/refactorisation/updown,
 // solves with 1, 4 and 8 right-hand sides, PFMG setup and solves, and the field update that
-// a simulation step does (one obstacle moves by one cell, 4 emitters re-solved).
+// a simulation step does (one obstacle moves by one cell, 4 emitters re-solved in full, or
+// only their transfer resistances R read by sparse forward solves: the *_readings paths).
 //
 //   build-x/bench/field_bench                                 # quick set (small grids)
 //   SHOAL_BENCH_BIG=1 build-x/bench/field_bench               # + 1024^2, 64^3, 128^3
@@ -229,15 +230,32 @@ void BM_PfmgSolve(benchmark::State& state, GridCase g, int n_rhs) {
 }
 
 // ---- The field update of a simulation step: move, update the solver, solve 4 emitters -------
-enum class UpdatePath { kCholmodRefactor, kCholmodUpdown, kPfmgWarm, kPfmgCold };
+// *Readings paths compute only R (LinearSolver::SolveBilinear: CHOLMOD's sparse forward
+// solves) with 4 emitter pairs as sources and readings = the 4 emitter pairs (their self-
+// resistances) + 4 receiver pairs, what FieldSolver::SolveTransfer asks of a step; the others
+// solve the 4 full potentials (what R was computed from before, and what field maps need).
+enum class UpdatePath {
+  kCholmodRefactor,
+  kCholmodUpdown,
+  kCholmodRefactorReadings,
+  kCholmodUpdownReadings,
+  kPfmgWarm,
+  kPfmgCold
+};
+
+bool IsReadings(UpdatePath path) {
+  return path == UpdatePath::kCholmodRefactorReadings || path == UpdatePath::kCholmodUpdownReadings;
+}
+
+field::SparseCells PairCells(const CellPair& p) { return {{p.plus, 1.0}, {p.minus, -1.0}}; }
 
 void BM_FieldUpdate(benchmark::State& state, GridCase g, UpdatePath path) {
   const MovingProblem& p = Problem(g);
   std::unique_ptr<field::LinearSolver> owned;
   field::LinearSolver* solver = nullptr;
-  if (path == UpdatePath::kCholmodRefactor) {
+  if (path == UpdatePath::kCholmodRefactor || path == UpdatePath::kCholmodRefactorReadings) {
     solver = &SharedCholmod(g);
-  } else if (path == UpdatePath::kCholmodUpdown) {
+  } else if (path == UpdatePath::kCholmodUpdown || path == UpdatePath::kCholmodUpdownReadings) {
     owned = std::make_unique<field::CholmodSolver>(Cholmod(true));
   } else {
     owned = std::make_unique<field::PfmgSolver>();
@@ -247,26 +265,54 @@ void BM_FieldUpdate(benchmark::State& state, GridCase g, UpdatePath path) {
     solver = owned.get();
   }
   const Eigen::MatrixXd b = p.Currents(4);
+  const int n = p.at[0].num_cells();
+  std::vector<field::SparseCells> sources, readings;
+  for (int e = 0; e < 4; ++e) sources.push_back(PairCells(p.emitters[e]));
+  readings = sources;
+  for (int r = 4; r < 8; ++r) readings.push_back(PairCells(p.emitters[r]));
   Eigen::MatrixXd x;
   solver->Solve(b, &x);
   const long iterations0 = solver->stats().iterations;
   const int solves0 = solver->stats().solves;
+  const int sparse0 = solver->stats().sparse_solves;
   int side = 0;
-  if (path == UpdatePath::kCholmodRefactor) {  // the shared solver may hold either position
-    solver->Update(p.at[0], p.changed);
+  if (path == UpdatePath::kCholmodRefactor || path == UpdatePath::kCholmodRefactorReadings) {
+    solver->Update(p.at[0], p.changed);  // the shared solver may hold either position
   }
+  const double update0 = solver->stats().update_seconds, solve0 = solver->stats().solve_seconds;
+  Eigen::MatrixXd R;
   for (auto _ : state) {
     side ^= 1;
     solver->Update(p.at[side], p.changed);
+    if (IsReadings(path)) {
+      R = solver->SolveBilinear(n, sources, readings, nullptr);
+      benchmark::DoNotOptimize(R.data());
+      continue;
+    }
     if (path == UpdatePath::kPfmgCold) x.setZero();
     solver->Solve(b, &x);  // PFMG warm: starts from the previous step's field
   }
+  const double solve_end = solver->stats().solve_seconds;
+  if (IsReadings(path)) {
+    // Accuracy in R: the readings against the full 4-RHS solve of the last state.
+    solver->Solve(b, &x);
+    std::vector<CellPair> all(p.emitters.begin(), p.emitters.begin() + 8);
+    const Eigen::MatrixXd full = TransferFrom(x, all);
+    state.counters["R_max_rel_diff"] =
+        (R - full).cwiseAbs().maxCoeff() / full.cwiseAbs().maxCoeff();
+    state.counters["sparse_solves_per_step"] =
+        static_cast<double>(solver->stats().sparse_solves - sparse0) /
+        std::max<double>(1, static_cast<double>(state.iterations()));
+  }
+  const double steps = std::max<double>(1, static_cast<double>(state.iterations()));
+  state.counters["update_ms_per_step"] = 1e3 * (solver->stats().update_seconds - update0) / steps;
+  state.counters["solve_ms_per_step"] = 1e3 * (solve_end - solve0) / steps;
   const int solves = solver->stats().solves - solves0;
   if (path == UpdatePath::kPfmgWarm || path == UpdatePath::kPfmgCold) {
     state.counters["iterations_per_rhs"] =
         static_cast<double>(solver->stats().iterations - iterations0) / std::max(1, solves);
   }
-  if (path == UpdatePath::kCholmodUpdown) {
+  if (path == UpdatePath::kCholmodUpdown || path == UpdatePath::kCholmodUpdownReadings) {
     auto* c = dynamic_cast<field::CholmodSolver*>(solver);
     state.counters["updown_fraction"] =
         static_cast<double>(c->updown_count()) / std::max(1, c->stats().updates);
@@ -280,6 +326,17 @@ void RegisterAll() {
     if (g.big && !big) continue;
     const std::string n = g.name;
     const bool two_d = g.nz == 1;
+    // Up/downdate paths run whole refactorisation cycles (CholmodOptions'
+    // max_consecutive_updowns up/downdates, then a refactorisation), so their times include
+    // the periodic refactorisation and SolveBilinear's accuracy checks at their real rate.
+    const int cycle = field::CholmodOptions{}.max_consecutive_updowns + 1;
+    auto reg_cycles = [cycle](const std::string& name, auto fn, auto... args) {
+      return benchmark::RegisterBenchmark(name.c_str(), fn, args...)
+          ->Unit(benchmark::kMillisecond)
+          ->MeasureProcessCPUTime()
+          ->UseRealTime()
+          ->Iterations(2 * cycle);
+    };
     auto reg = [](const std::string& name, auto fn, auto... args) {
       return benchmark::RegisterBenchmark(name.c_str(), fn, args...)
           ->Unit(benchmark::kMillisecond)
@@ -297,8 +354,13 @@ void RegisterAll() {
       }
       for (int k : {1, 4, 8}) reg("cholmod_solve/" + n + "/rhs" + std::to_string(k), BM_CholmodSolve, g, k);
       reg("update/" + n + "/cholmod_refactor", BM_FieldUpdate, g, UpdatePath::kCholmodRefactor);
+      reg("update/" + n + "/cholmod_refactor_readings", BM_FieldUpdate, g,
+          UpdatePath::kCholmodRefactorReadings);
       if (two_d) {
-        reg("update/" + n + "/cholmod_updown", BM_FieldUpdate, g, UpdatePath::kCholmodUpdown);
+        reg_cycles("update/" + n + "/cholmod_updown", BM_FieldUpdate, g,
+                   UpdatePath::kCholmodUpdown);
+        reg_cycles("update/" + n + "/cholmod_updown_readings", BM_FieldUpdate, g,
+                   UpdatePath::kCholmodUpdownReadings);
       }
     }
     reg("pfmg_setup/" + n, BM_PfmgSetup, g);

@@ -2,6 +2,7 @@
 # linear solvers, transfer resistances, VTK output). List sources by name.
 set(SHOAL_FIELD_SOURCES
   grid.cc
+  linear_solver.cc
   shape.cc
   electrode.cc
   conductivity_map.cc
@@ -10,6 +11,9 @@ set(SHOAL_FIELD_SOURCES
   solver_strategy.cc
   field_solver.cc
   vti_writer.cc
+  box_green.cc
+  lattice_box_green.cc
+  tank_calibration.cc
   internal/lattice_green.cc
 )
 add_library(shoal_field ${SHOAL_FIELD_SOURCES})

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "common/error.h"
@@ -37,6 +38,10 @@ void CholmodOptions::Validate() const {
   if (!(updown_residual_limit > 0 && updown_residual_limit < 1)) {
     throw InputError(fmt::format("cholmod.updown_residual_limit = {}; must be in (0, 1)",
                                  updown_residual_limit));
+  }
+  if (bilinear_check_interval < 1) {
+    throw InputError(fmt::format("cholmod.bilinear_check_interval = {}; must be >= 1",
+                                 bilinear_check_interval));
   }
   if (!(memory_limit_bytes >= 0) || !std::isfinite(memory_limit_bytes)) {
     throw InputError(
@@ -126,6 +131,34 @@ class ScopedSingleThreadBlas {
   int previous_;
 };
 
+// The kernel of the blocked sparse forward solve: y[rows[p]][:] -= l[p] * yv[:] for one
+// column of L, 8 vectors wide (y holds 8 values per row). Cloned for AVX2 (picked at load
+// time on CPUs that have it) without FMA, so both clones round identically.
+__attribute__((target_clones("avx2", "default"))) void ScatterColumn8(
+    double* __restrict y,
+    const SuiteSparse_long* __restrict rows,
+    const double* __restrict l,
+    long count,
+    const double* __restrict yv) {
+  // GCC/Clang vector extension: 4 doubles (one AVX register, two SSE2 ones in the default
+  // clone); loads and stores through memcpy (no alignment assumed).
+  using Vec4 = double __attribute__((vector_size(32)));
+  Vec4 a0, a1;
+  std::memcpy(&a0, yv, sizeof a0);
+  std::memcpy(&a1, yv + 4, sizeof a1);
+  for (long p = 0; p < count; ++p) {
+    double* yi = y + rows[p] * 8;
+    const Vec4 lp = {l[p], l[p], l[p], l[p]};
+    Vec4 y0, y1;
+    std::memcpy(&y0, yi, sizeof y0);
+    std::memcpy(&y1, yi + 4, sizeof y1);
+    y0 -= lp * a0;
+    y1 -= lp * a1;
+    std::memcpy(yi, &y0, sizeof y0);
+    std::memcpy(yi + 4, &y1, sizeof y1);
+  }
+}
+
 }  // namespace
 
 struct CholmodSolver::Impl {
@@ -143,9 +176,26 @@ struct CholmodSolver::Impl {
   double factor_nnz = 0;
   // Effective face conductances and diagonal extras of the factorised matrix.
   std::vector<double> gx, gy, gz, extra;
+  std::vector<double> next_gx, next_gy, next_gz, next_extra;  // Update's scratch, same sizes
   std::vector<double> diagonal;  // of A, per cell (original order), set by FillValues
+  bool values_stale = false;      // A->x and diagonal lag the conductances (EnsureValues)
   std::vector<long> inverse_perm;
   std::vector<uint8_t> active;  // of the factorised system
+  int updowns_since_check = 0;  // up/downdates since the factor's accuracy was last verified
+  std::vector<long> col_to_super;  // supernodal factor: supernode of each column of L
+  // Workspace of the sparse forward solves, one entry per column of L: values (all 0
+  // between uses), visit stamps, and the supernodes of a reach.
+  std::vector<double> work_y;
+  std::vector<long> work_mark;
+  long stamp = 0;
+  std::vector<long> work_supernodes;
+  std::vector<double> work_block;  // kBlock values per column of L, allocated on first use
+
+  // A forward solve y = L^{-1} P w: its nonzero rows (ascending, in L's order) and values.
+  struct Forward {
+    std::vector<long> rows;
+    std::vector<double> y;
+  };
 
   Impl() {
     cholmod_l_start(&cm);
@@ -216,8 +266,13 @@ struct CholmodSolver::Impl {
     }
   }
 
+  void EnsureValues() {
+    if (values_stale) FillValues();
+  }
+
   // Fills A's values from the stored conductances (pattern fixed per grid).
   void FillValues() {
+    values_stale = false;
     auto* x = static_cast<double*>(A->x);
     diagonal.resize(n());
     long pos = 0;
@@ -274,12 +329,15 @@ struct CholmodSolver::Impl {
   }
 
   void Analyse() {
+    simplicial = two_d && options.update_policy == CholmodUpdatePolicy::kAuto;
+    // kAuto: METIS in 3D and for the 2D up/downdate factor, whose cost (up/downdates, sparse
+    // forward solves) follows the elimination-tree paths that nested dissection keeps short;
+    // AMD for 2D factors that are only refactorised (bench/field_bench, docs/performance.md).
     const bool metis = options.ordering == CholmodOrdering::kMetis ||
-                       (options.ordering == CholmodOrdering::kAuto && !two_d);
+                       (options.ordering == CholmodOrdering::kAuto && (!two_d || simplicial));
     cm.nmethods = 1;
     cm.method[0].ordering = metis ? CHOLMOD_METIS : CHOLMOD_AMD;
     cm.postorder = 1;
-    simplicial = two_d && options.update_policy == CholmodUpdatePolicy::kAuto;
     cm.supernodal = simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
     cm.final_ll = simplicial ? 0 : 1;
     L = cholmod_l_analyze(A, &cm);
@@ -303,6 +361,17 @@ struct CholmodSolver::Impl {
     const auto* perm = static_cast<const SuiteSparse_long*>(L->Perm);
     inverse_perm.assign(n(), 0);
     for (long q = 0; q < n(); ++q) inverse_perm[perm[q]] = q;
+    col_to_super.clear();
+    if (L->is_super) {
+      const auto* super = static_cast<const SuiteSparse_long*>(L->super);
+      col_to_super.resize(n());
+      for (size_t sn = 0; sn < L->nsuper; ++sn) {
+        for (long j = super[sn]; j < super[sn + 1]; ++j) col_to_super[j] = static_cast<long>(sn);
+      }
+    }
+    work_y.assign(n(), 0.0);
+    work_mark.assign(n(), -1);
+    stamp = 0;
   }
 
   // Smallest relative pivot: min over pivots q of pivot_q / A(perm[q], perm[q]) (the pivot
@@ -339,6 +408,7 @@ struct CholmodSolver::Impl {
   }
 
   void Factorise() {
+    EnsureValues();
     cholmod_l_factorize(A, L, &cm);
     if (cm.status == CHOLMOD_OK && L->minor < L->n) cm.status = CHOLMOD_NOT_POSDEF;
     CheckStatus(cm, "numeric factorisation");
@@ -350,6 +420,7 @@ struct CholmodSolver::Impl {
     }
     factor_from_updown = false;
     consecutive_updowns = 0;
+    updowns_since_check = 0;
   }
 
   // Rank-1 terms of A_new - A_old: (column entries (row, value), sign).
@@ -403,8 +474,141 @@ struct CholmodSolver::Impl {
     }
     factor_from_updown = true;
     ++consecutive_updowns;
+    ++updowns_since_check;
     ++updown_count;
     ++stats.low_rank_updates;
+  }
+
+  // Reach of the rows `start` (L's order): every column a forward solve with that
+  // right-hand side pattern touches, ascending (a topological order: L's off-diagonal rows
+  // exceed their column). It is the union of the elimination-tree paths from `start` to the
+  // root; CHOLMOD keeps the rows of each column of L sorted (cholmod_core.h), so a column's
+  // parent is its first off-diagonal row (of a supernode: of its last column). Cost: the
+  // path lengths, not the entries of L.
+  void Reach(const std::vector<long>& start, std::vector<long>* rows) {
+    rows->clear();
+    ++stamp;
+    if (L->is_super) {
+      const auto* lsuper = static_cast<const SuiteSparse_long*>(L->super);
+      const auto* pi = static_cast<const SuiteSparse_long*>(L->pi);
+      const auto* ls = static_cast<const SuiteSparse_long*>(L->s);
+      std::vector<long>& supernodes = work_supernodes;
+      supernodes.clear();
+      for (long q : start) {
+        for (long sn = col_to_super[q]; sn >= 0 && work_mark[sn] != stamp;) {
+          work_mark[sn] = stamp;
+          supernodes.push_back(sn);
+          const long first_off = pi[sn] + (lsuper[sn + 1] - lsuper[sn]);
+          sn = first_off < pi[sn + 1] ? col_to_super[ls[first_off]] : -1;
+        }
+      }
+      std::sort(supernodes.begin(), supernodes.end());
+      for (long sn : supernodes) {
+        for (long j = lsuper[sn]; j < lsuper[sn + 1]; ++j) rows->push_back(j);
+      }
+      return;
+    }
+    const auto* lp = static_cast<const SuiteSparse_long*>(L->p);
+    const auto* li = static_cast<const SuiteSparse_long*>(L->i);
+    const auto* lnz = static_cast<const SuiteSparse_long*>(L->nz);
+    for (long q : start) {
+      for (long j = q; j >= 0 && work_mark[j] != stamp;) {
+        work_mark[j] = stamp;
+        rows->push_back(j);
+        j = lnz[j] > 1 ? li[lp[j] + 1] : -1;  // first entry of a column: its diagonal
+      }
+    }
+    std::sort(rows->begin(), rows->end());
+  }
+
+  // Y = L^{-1} P W for up to kBlock sparse vectors at once, over the union of their reaches
+  // (L unit lower with D on its diagonal for LDL', non-unit for LL'): each entry of L is
+  // loaded once for the whole block, and the block's values of a row share a cache line.
+  // Terms on inactive cells are dropped (identity rows with a zero right-hand side in
+  // Solve). out[v] gets the union's rows; a vector's values outside its own reach stay 0.
+  static constexpr int kBlock = 8;  // = ScatterColumn8's width
+  void ForwardSolveBlock(const std::vector<const SparseCells*>& w, Forward* out) {
+    const int nv = static_cast<int>(w.size());
+    SHOAL_CHECK(nv >= 1 && nv <= kBlock) << nv;
+    std::vector<long> start;
+    for (const SparseCells* v : w) {
+      for (const auto& [c, x] : *v) {
+        if (active[c]) start.push_back(inverse_perm[c]);
+      }
+    }
+    std::vector<long> rows;
+    Reach(start, &rows);
+    if (work_block.size() < static_cast<size_t>(kBlock) * n()) {
+      work_block.assign(static_cast<size_t>(kBlock) * n(), 0.0);
+    }
+    double* y = work_block.data();  // y[row * kBlock + v], all 0 between uses
+    for (int v = 0; v < nv; ++v) {
+      for (const auto& [c, x] : *w[v]) {
+        if (active[c]) y[inverse_perm[c] * kBlock + v] += x;
+      }
+    }
+    const auto* lx = static_cast<const double*>(L->x);
+    if (L->is_super) {
+      const auto* lsuper = static_cast<const SuiteSparse_long*>(L->super);
+      const auto* pi = static_cast<const SuiteSparse_long*>(L->pi);
+      const auto* px = static_cast<const SuiteSparse_long*>(L->px);
+      const auto* ls = static_cast<const SuiteSparse_long*>(L->s);
+      // Rows are whole supernodes in ascending order: walk them supernode by supernode.
+      for (size_t at = 0; at < rows.size();) {
+        const long sn = col_to_super[rows[at]];
+        const long k1 = lsuper[sn], ncols = lsuper[sn + 1] - k1;
+        const long nrows = pi[sn + 1] - pi[sn];
+        const long* srows = ls + pi[sn];
+        // Column jj of the supernode: its nrows entries at px[sn] + jj * nrows (row jj first).
+        for (long jj = 0; jj < ncols; ++jj) {
+          const double* col = lx + px[sn] + jj * nrows;
+          double* yj = y + (k1 + jj) * kBlock;
+          const double inv = 1.0 / col[jj];
+          double yv[kBlock];  // a local copy: no aliasing with the rows below
+          for (int v = 0; v < kBlock; ++v) yv[v] = yj[v] *= inv;
+          ScatterColumn8(y, srows + jj + 1, col + jj + 1, nrows - jj - 1, yv);
+        }
+        at += static_cast<size_t>(ncols);
+      }
+    } else {
+      const auto* lp = static_cast<const SuiteSparse_long*>(L->p);
+      const auto* li = static_cast<const SuiteSparse_long*>(L->i);
+      const auto* lnz = static_cast<const SuiteSparse_long*>(L->nz);
+      const bool ll = L->is_ll;
+      for (long j : rows) {
+        double* yj = y + j * kBlock;
+        if (ll) {
+          const double inv = 1.0 / lx[lp[j]];
+          for (int v = 0; v < kBlock; ++v) yj[v] *= inv;
+        }
+        double yv[kBlock];  // a local copy: no aliasing with the rows below
+        for (int v = 0; v < kBlock; ++v) yv[v] = yj[v];
+        ScatterColumn8(y, li + lp[j] + 1, lx + lp[j] + 1, lnz[j] - 1, yv);
+      }
+    }
+    for (int v = 0; v < nv; ++v) {
+      out[v].rows = rows;
+      out[v].y.resize(rows.size());
+      for (size_t k = 0; k < rows.size(); ++k) out[v].y[k] = y[rows[k] * kBlock + v];
+    }
+    for (long j : rows) std::fill_n(y + j * kBlock, kBlock, 0.0);
+  }
+
+  // a' D^{-1} b (D = I for LL'), summed in ascending row order over a's rows so that
+  // Dot(a, b) == Dot(b, a) bitwise (the nonzero terms are the same, in the same order).
+  double Dot(const Forward& a, const Forward& b) {
+    for (size_t k = 0; k < b.rows.size(); ++k) work_y[b.rows[k]] = b.y[k];
+    const auto* lx = static_cast<const double*>(L->x);
+    const auto* lp = static_cast<const SuiteSparse_long*>(L->p);
+    const bool ldl = !L->is_ll;
+    double sum = 0;
+    for (size_t k = 0; k < a.rows.size(); ++k) {
+      const long j = a.rows[k];
+      const double term = a.y[k] * work_y[j];
+      sum += ldl ? term / lx[lp[j]] : term;
+    }
+    for (long j : b.rows) work_y[j] = 0;
+    return sum;
   }
 
   // r = b - A x for one column, ||r|| / ||b||.
@@ -466,7 +670,12 @@ void CholmodSolver::Update(const FaceSystem& system, const std::vector<int>& /*c
   const ScopedSingleThreadBlas blas(m.options.deterministic);
   const auto start = Clock::now();
   m.CheckSystem(system);
-  std::vector<double> gx, gy, gz, extra;
+  // The new conductances go to scratch vectors kept between updates (swapped in below), so
+  // a step allocates nothing of the grid's size.
+  std::vector<double>& gx = m.next_gx;
+  std::vector<double>& gy = m.next_gy;
+  std::vector<double>& gz = m.next_gz;
+  std::vector<double>& extra = m.next_extra;
   m.Extract(system, &gx, &gy, &gz, &extra);
   // The rank-1 terms of the change (only needed to decide and for an up/downdate).
   std::vector<Impl::Term> terms;
@@ -495,7 +704,9 @@ void CholmodSolver::Update(const FaceSystem& system, const std::vector<int>& /*c
   m.gz.swap(gz);
   m.extra.swap(extra);
   m.active = system.active;
-  m.FillValues();
+  // A's values are only read by a refactorisation and by residual checks: an up/downdate
+  // leaves them stale until then (one pass over the grid less per step).
+  m.values_stale = true;
   if (within && !terms.empty()) {
     m.ApplyUpdown(terms);
   } else if (!terms.empty() || !within) {
@@ -511,6 +722,7 @@ void CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
   SHOAL_CHECK(b.rows() == m.n()) << b.rows() << " rows for " << m.n() << " cells";
   const ScopedSingleThreadBlas blas(m.options.deterministic);
   const auto start = Clock::now();
+  m.EnsureValues();  // for the residual check
   Eigen::MatrixXd rhs = b;
   // Inactive cells (identity rows) get a zero right-hand side, hence 0 V.
   for (long c = 0; c < m.n(); ++c) {
@@ -538,7 +750,10 @@ void CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
     }
     if (!x->allFinite()) worst = std::numeric_limits<double>::infinity();
     m.stats.final_relative_residual = worst;
-    if (worst <= m.options.updown_residual_limit) break;
+    if (worst <= m.options.updown_residual_limit) {
+      m.updowns_since_check = 0;  // the factor is verified (SolveBilinear's check)
+      break;
+    }
     if (m.factor_from_updown && attempt == 0) {
       m.Factorise();  // drifted: rebuild and solve again
       continue;
@@ -553,6 +768,74 @@ void CholmodSolver::Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) {
   }
   m.stats.solves += static_cast<int>(rhs.cols());
   m.stats.solve_seconds += Seconds(start);
+}
+
+Eigen::MatrixXd CholmodSolver::SolveBilinear(int num_cells,
+                                             const std::vector<SparseCells>& sources,
+                                             const std::vector<SparseCells>& readings,
+                                             Eigen::MatrixXd* /*fields*/) {
+  Impl& m = *impl_;
+  SHOAL_CHECK(m.L != nullptr) << "CholmodSolver::SolveBilinear before Setup";
+  SHOAL_CHECK(num_cells == m.n()) << num_cells << " cells for a grid of " << m.n();
+  auto check = [&](const std::vector<SparseCells>& vs, const char* what) {
+    for (size_t k = 0; k < vs.size(); ++k) {
+      for (const auto& [c, w] : vs[k]) {
+        if (c < 0 || c >= num_cells) {
+          throw InputError(fmt::format("SolveBilinear: {} {} has cell index {}, outside the"
+                                       " grid of {} cells",
+                                       what, k, c, num_cells));
+        }
+      }
+    }
+  };
+  check(sources, "source");
+  check(readings, "reading");
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(readings.size()),
+                                              static_cast<Eigen::Index>(sources.size()));
+  if (sources.empty() || readings.empty()) return out;
+
+  // Accuracy guard of an up/downdated factor: a periodic full solve with Solve's residual
+  // check (which refactorises if the factor drifted); see the class comment.
+  if (m.factor_from_updown && m.updowns_since_check >= m.options.bilinear_check_interval) {
+    Eigen::MatrixXd b = Eigen::MatrixXd::Zero(m.n(), 1);
+    for (const auto& [c, w] : sources.front()) b(c, 0) += w;
+    Eigen::MatrixXd x;
+    Solve(b, &x);  // resets updowns_since_check, or refactorises (which resets it)
+    m.updowns_since_check = 0;
+  }
+
+  const auto start = Clock::now();
+  // Distinct vectors (a reading equal to a source, e.g. an emitter's own pair, shares its
+  // forward solve), then one sparse forward solve each.
+  std::vector<const SparseCells*> distinct;
+  auto index_of = [&](const SparseCells& v) {
+    for (size_t k = 0; k < distinct.size(); ++k) {
+      if (*distinct[k] == v) return k;
+    }
+    distinct.push_back(&v);
+    return distinct.size() - 1;
+  };
+  std::vector<size_t> source_at(sources.size()), reading_at(readings.size());
+  for (size_t k = 0; k < sources.size(); ++k) source_at[k] = index_of(sources[k]);
+  for (size_t k = 0; k < readings.size(); ++k) reading_at[k] = index_of(readings[k]);
+  std::vector<Impl::Forward> y(distinct.size());
+  for (size_t k = 0; k < distinct.size(); k += Impl::kBlock) {
+    const size_t end = std::min(distinct.size(), k + Impl::kBlock);
+    m.ForwardSolveBlock({distinct.begin() + k, distinct.begin() + end}, &y[k]);
+  }
+  for (size_t r = 0; r < readings.size(); ++r) {
+    for (size_t s = 0; s < sources.size(); ++s) {
+      out(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(s)) =
+          m.Dot(y[reading_at[r]], y[source_at[s]]);
+    }
+  }
+  if (!out.allFinite()) {
+    throw NumericalError("CHOLMOD SolveBilinear: non-finite readings; the field matrix is"
+                         " singular or ill-conditioned");
+  }
+  m.stats.sparse_solves += static_cast<int>(distinct.size());
+  m.stats.solve_seconds += Seconds(start);
+  return out;
 }
 
 const SolverStats& CholmodSolver::stats() const { return impl_->stats; }

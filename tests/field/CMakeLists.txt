@@ -17,6 +17,7 @@ set(SHOAL_FIELD_TEST_SOURCES
   bad_geometry_test.cc
   vti_writer_test.cc
   self_resistance_2d_test.cc
+  transfer_readings_test.cc
   internal/neumann_box_green_test.cc
   internal/neumann_box_green.cc
 )
@@ -27,6 +28,7 @@ set(SHOAL_FIELD_ACCURACY_TEST_SOURCES
   point_source_test.cc
   tank_exact_test.cc
   sphere_test.cc
+  tank_calibration_test.cc
   internal/neumann_box_green.cc
 )
 shoal_add_test(shoal_field_accuracy_tests SOURCES ${SHOAL_FIELD_ACCURACY_TEST_SOURCES}
