@@ -126,6 +126,7 @@ void ReadField(TomlTable& top, const TankSpec& tank, FieldSpec& s) {
   s.water_depth = t->Number("water_depth", tank.size.z(), kLength, "m");
   s.solver = t->Enum<FieldSolver>("solver", s.solver);
   s.tolerance = t->Number("tolerance", s.tolerance, Range{1e-14, 1e-3}, "");
+  s.calibration = t->Enum<FieldCalibration>("calibration", s.calibration);
   s.resolve_distance = t->Number("resolve_distance", s.resolve_distance, Range{0.0, 1.0}, "m");
   s.resolve_every = static_cast<int>(t->Integer("resolve_every", s.resolve_every, 0, 1000000000));
   s.interpolate = t->Bool("interpolate", s.interpolate);

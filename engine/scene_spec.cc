@@ -18,6 +18,8 @@ struct NameTable;
 
 SHOAL_NAME_TABLE(FieldSolver, {FieldSolver::kAuto, "auto"}, {FieldSolver::kCholmod, "cholmod"},
                  {FieldSolver::kPfmg, "pfmg"})
+SHOAL_NAME_TABLE(FieldCalibration, {FieldCalibration::kNone, "none"},
+                 {FieldCalibration::kHomogeneousTank, "homogeneous-tank"})
 SHOAL_NAME_TABLE(CouplingModel, {CouplingModel::kHardware, "hardware"},
                  {CouplingModel::kMatrix, "matrix"}, {CouplingModel::kPerDipole, "per-dipole"})
 SHOAL_NAME_TABLE(PerDipoleReduction, {PerDipoleReduction::kMeanOverReceivers, "mean"},
@@ -85,6 +87,7 @@ std::vector<std::string_view> EnumNames() {
   template std::vector<std::string_view> EnumNames<E>();
 
 SHOAL_ENUM_API(FieldSolver)
+SHOAL_ENUM_API(FieldCalibration)
 SHOAL_ENUM_API(CouplingModel)
 SHOAL_ENUM_API(PerDipoleReduction)
 SHOAL_ENUM_API(ShapeType)

@@ -88,6 +88,13 @@ struct TankSpec {
 /// `field.solver`.
 enum class FieldSolver { kAuto, kCholmod, kPfmg };
 
+/// `field.calibration`: what is added to the grid's transfer resistances
+/// (field::TransferCalibration).
+enum class FieldCalibration {
+  kNone,             ///< the grid's R as solved
+  kHomogeneousTank,  ///< R + (R_exact - R_grid) of the water-only tank (field/tank_calibration.h)
+};
+
 /// `field.coupling`: how the devices of a potential-mode network see each other.
 enum class CouplingModel {
   /// Full hardware chain: DAC -> R_ij -> high-pass -> amplifier -> noise -> ADC (default).
@@ -115,6 +122,9 @@ struct FieldSpec {
   double water_depth = 0.3;
   FieldSolver solver = FieldSolver::kAuto;  ///< auto: CHOLMOD in 2D / small 3D, PFMG above
   double tolerance = 1e-8;    ///< relative residual of iterative solves, [1e-14, 1e-3]
+  /// Homogeneous-tank calibration of the transfer resistances (off by default: an electrode
+  /// on a hull sits next to an insulator, which the calibration assumes away).
+  FieldCalibration calibration = FieldCalibration::kNone;
   /// [m] re-solve when any body or electrode moved more than this since the last solve
   /// (rotations count as the largest displacement of the body's bounding sphere), [0, 1].
   double resolve_distance = 0.001;
@@ -573,6 +583,7 @@ inline Eigen::Matrix3d BodyRotation(const Eigen::Vector3d& orientation_deg) {
 
 /// The scene-file name of an enumerator (e.g. FieldSolver::kPfmg -> "pfmg").
 std::string_view ToString(FieldSolver v);
+std::string_view ToString(FieldCalibration v);
 std::string_view ToString(CouplingModel v);       ///< "hardware" / "matrix" / "per-dipole"
 std::string_view ToString(PerDipoleReduction v);  ///< "mean" / "max"
 std::string_view ToString(ShapeType v);

@@ -260,7 +260,8 @@ std::string WriteResolvedScene(const SceneSpec& scene) {
   o << "\n[field]\ndimension = " << f.dimension << "\ncell_size = " << Num(f.cell_size) << "\n";
   if (f.dimension == 2) o << "water_depth = " << Num(f.water_depth) << "\n";
   o << "solver = " << Str(std::string(ToString(f.solver))) << "\ntolerance = "
-    << Num(f.tolerance) << "\nresolve_distance = " << Num(f.resolve_distance)
+    << Num(f.tolerance) << "\ncalibration = " << Str(std::string(ToString(f.calibration)))
+    << "\nresolve_distance = " << Num(f.resolve_distance)
     << "\nresolve_every = " << f.resolve_every << "\ninterpolate = " << Bool(f.interpolate)
     << "\ncoupling = " << Str(std::string(ToString(f.coupling))) << "\n";
   if (f.coupling == CouplingModel::kPerDipole)

@@ -215,6 +215,9 @@ struct Simulation::Impl {
     fs.water_conductivity = scene.tank.water_conductivity;
     fs.raster.ground_point_W = ProjectToField(scene.tank.ground_position);
     fs.solver_factory = field::MakeSolverFactory(forced);
+    fs.calibration = f.calibration == FieldCalibration::kHomogeneousTank
+                         ? field::TransferCalibration::kHomogeneousTank
+                         : field::TransferCalibration::kNone;
     fs.where = scene.field.loc.table;
     field = std::make_unique<field::FieldSolver>(fs);
   }

@@ -7,9 +7,11 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "field/cholmod_solver.h"
 #include "field/internal/lattice_green.h"
+#include "field/tank_calibration.h"
 
 namespace shoal::field {
 
@@ -46,6 +48,10 @@ struct FieldSolver::Impl {
   bool has_map = false;
   std::unique_ptr<LinearSolver> solver;
   SolverStats empty_stats;
+  std::optional<TankCalibration> calibration;  // when spec.calibration is kHomogeneousTank
+  // The emitters' potentials of the last SolveTransfer: iterative solvers start from them
+  // (a warm start; direct solvers leave it empty).
+  Eigen::MatrixXd transfer_fields;
 
   int n() const { return static_cast<int>(spec.grid.num_cells()); }
 
@@ -90,6 +96,9 @@ FieldSolver::FieldSolver(const FieldSpec& spec) : impl_(std::make_unique<Impl>()
             g.nx, g.ny, g.nz, g.num_cells(), need / 1e9, limit / 1e9));
   }
   impl_->spec = spec;
+  if (spec.calibration == TransferCalibration::kHomogeneousTank) {
+    impl_->calibration.emplace(g, s);
+  }
   if (!impl_->spec.solver_factory) impl_->spec.solver_factory = MakeCholmodFactory();
   impl_->empty_stats.name = "none";
 }
@@ -232,9 +241,13 @@ namespace {
 void AddStencil(const CellStencil& st, double scale, double* column) {
   for (auto [c, w] : st.terms) column[c] += scale * w;
 }
-double Read(const CellStencil& st, const double* phi) {
-  double v = 0;
-  for (auto [c, w] : st.terms) v += w * phi[c];
+// The pair's vector: +w on the plus stencil, -w on the minus one (the same terms, in the
+// same order, that AddStencil(plus, 1) and AddStencil(minus, -1) inject).
+SparseCells PairVector(const CellStencil& plus, const CellStencil& minus) {
+  SparseCells v;
+  v.reserve(plus.terms.size() + minus.terms.size());
+  for (auto [c, w] : plus.terms) v.emplace_back(c, w);
+  for (auto [c, w] : minus.terms) v.emplace_back(c, -w);
   return v;
 }
 void CheckPair(const ElectrodePair& p, const CellStencil& a, const CellStencil& b) {
@@ -267,20 +280,34 @@ TransferResult FieldSolver::SolveTransfer(const std::vector<ElectrodePair>& emit
   out.self_R.setZero(ne);
   out.self_R_grid.setZero(ne);
   if (ne > 0) {
-    Eigen::MatrixXd q = Eigen::MatrixXd::Zero(m.n(), ne);
+    // Sources: 1 A into E+ and out of E-. Readings: phi(R+) - phi(R-) of every receiver
+    // pair, then each emitter's own pair (its grid self-resistance). Dropped cells are not in
+    // the stencils; the solver reads bilinear forms of A^{-1} (CHOLMOD without full fields).
+    std::vector<SparseCells> sources(ne), readings(nr + ne);
+    for (int e = 0; e < ne; ++e) sources[e] = PairVector(ep[e], em[e]);
+    for (int r = 0; r < nr; ++r) readings[r] = PairVector(rp[r], rm[r]);
+    for (int e = 0; e < ne; ++e) readings[nr + e] = sources[e];
+    const Eigen::MatrixXd v =
+        m.solver->SolveBilinear(m.n(), sources, readings, &m.transfer_fields);
+    if (!v.allFinite()) throw NumericalError("field solve returned non-finite readings");
+    out.R = v.topRows(nr);
     for (int e = 0; e < ne; ++e) {
-      AddStencil(ep[e], 1.0, q.col(e).data());
-      AddStencil(em[e], -1.0, q.col(e).data());
-    }
-    const Eigen::MatrixXd phi = SolveCellCurrents(q);
-    for (int e = 0; e < ne; ++e) {
-      const double* col = phi.col(e).data();
-      for (int r = 0; r < nr; ++r) out.R(r, e) = Read(rp[r], col) - Read(rm[r], col);
-      out.self_R_grid[e] = Read(ep[e], col) - Read(em[e], col);
+      out.self_R_grid[e] = v(nr + e, e);
       const Electrode& a = emitters[e].plus;
       const Electrode& b = emitters[e].minus;
       out.self_R[e] = out.self_R_grid[e] + SubgridSelfCorrection(a) + SubgridSelfCorrection(b) +
                       a.contact_resistance + b.contact_resistance;
+    }
+    if (m.calibration) {
+      std::vector<CalibrationPair> ce(ne), cr(nr);
+      for (int e = 0; e < ne; ++e) {
+        ce[e] = {{emitters[e].plus.p_W, ep[e].terms}, {emitters[e].minus.p_W, em[e].terms}};
+      }
+      for (int r = 0; r < nr; ++r) {
+        cr[r] = {{receivers[r].plus.p_W, rp[r].terms}, {receivers[r].minus.p_W, rm[r].terms}};
+      }
+      out.R += m.calibration->Correction(ce, cr);
+      out.self_R += m.calibration->SelfCorrection(ce);  // self_R_grid stays the grid value
     }
   }
   out.stats = m.solver->stats();

@@ -4,7 +4,7 @@
 ///
 ///   FieldSolver solver(spec);            // validated model (grid, water, options)
 ///   solver.Update(shapes);               // state: conductivity map; workspace: factor
-///   TransferResult t = solver.SolveTransfer(emitters, receivers);   // one multi-RHS solve
+///   TransferResult t = solver.SolveTransfer(emitters, receivers);   // R, no full fields
 ///
 /// Transfer resistance R(r, e) [ohm]: the voltage phi(R+) - phi(R-) at receiver pair r per
 /// ampere driven into emitter pair e (in at E+, out at E-). Because sources and readings use
@@ -38,6 +38,19 @@
 
 namespace shoal::field {
 
+/// What SolveTransfer adds to the grid's transfer resistances.
+enum class TransferCalibration {
+  /// The grid's R as solved (second-order error, amplified in pairs whose R is a small
+  /// difference of large couplings: tests/field/tank_exact_test.cc).
+  kNone,
+  /// R + (R_exact,hom - R_num,hom) (field/tank_calibration.h): removes the scheme's error near
+  /// the electrodes as the water-only tank carries it; exact for the homogeneous tank,
+  /// self-resistances become those of small spheres in the tank. Assumes the electrodes sit in
+  /// water of `water_conductivity` with obstacles a few cells away; with an obstacle next to
+  /// an electrode it can be worse than kNone (measured in tests/field/tank_calibration_test.cc).
+  kHomogeneousTank,
+};
+
 /// Everything that defines a field problem except the moving parts (shapes, electrodes).
 struct FieldSpec {
   Grid grid;                         ///< from MakeTankGrid
@@ -48,6 +61,7 @@ struct FieldSpec {
   /// Memory budget for the grid arrays [bytes]; 0 = half of the physical memory. A grid whose
   /// estimate (EstimateGridMemoryBytes) exceeds it is refused before anything is allocated.
   double memory_limit_bytes = 0;
+  TransferCalibration calibration = TransferCalibration::kNone;
   SourceLocation where;  ///< prefix for messages about the spec
 };
 
@@ -75,7 +89,8 @@ struct CellFields {
 struct TransferResult {
   /// receivers x emitters [ohm]: phi(R+) - phi(R-) per ampere into E+ and out of E-.
   Eigen::MatrixXd R;
-  /// Per emitter: V(E+) - V(E-) per ampere including the sub-grid and contact corrections.
+  /// Per emitter: V(E+) - V(E-) per ampere including the sub-grid and contact corrections
+  /// (and the calibration's, if on).
   Eigen::VectorXd self_R;
   /// Per emitter: the grid value V(E+) - V(E-) per ampere, uncorrected.
   Eigen::VectorXd self_R_grid;
@@ -97,7 +112,9 @@ class FieldSolver {
   int Update(const std::vector<Shape>& shapes);
 
   /// Transfer resistances between every emitter and every receiver pair, and the emitters'
-  /// self-resistances: one multi-RHS solve with one column per emitter. Requires Update().
+  /// self-resistances, from LinearSolver::SolveBilinear with one source per emitter pair and
+  /// one reading per receiver pair and per emitter pair (CHOLMOD: sparse forward solves, no
+  /// full potential; PFMG: one cold-started multi-RHS solve, read). Requires Update().
   /// Throws InputError if an electrode is outside the water, inside an insulator or in a
   /// sealed-off pocket (naming it), NumericalError if the solve fails.
   TransferResult SolveTransfer(const std::vector<ElectrodePair>& emitters,

@@ -139,6 +139,13 @@ TEST(SceneLoader, UnknownEnumNameSuggestsTheClosestName) {
   EXPECT_THAT(e, HasSubstr("Allowed: \"auto\", \"cholmod\", \"pfmg\"."));
 }
 
+TEST(SceneLoader, CalibrationIsOffByDefaultAndNamesItsChoices) {
+  EXPECT_EQ(ParseScene(kBase, "base.toml").field.calibration, FieldCalibration::kNone);
+  const std::string e = ErrorOf("[field]\ncalibration = \"homogeneous\"\n");
+  EXPECT_THAT(e, HasSubstr("bad.toml:2:15:"));
+  EXPECT_THAT(e, HasSubstr("Allowed: \"none\", \"homogeneous-tank\"."));
+}
+
 TEST(SceneLoader, CouplingDefaultsToTheHardwareChainAndMeanReduction) {
   const SceneSpec s = ParseScene(kBase, "base.toml");
   EXPECT_EQ(s.field.coupling, CouplingModel::kHardware);
@@ -618,6 +625,7 @@ dimension = 3
 cell_size = 0.01
 solver = "pfmg"
 tolerance = 1e-9
+calibration = "homogeneous-tank"
 resolve_distance = 0.003
 resolve_every = 7
 interpolate = false
@@ -813,6 +821,7 @@ TEST(SceneLoader, RoundTripKeepsNonDefaultValues) {
   EXPECT_EQ(s.title, "rich \"quoted\" title");
   EXPECT_EQ(s.simulation.seed, 987654321u);
   EXPECT_EQ(s.field.solver, FieldSolver::kPfmg);
+  EXPECT_EQ(s.field.calibration, FieldCalibration::kHomogeneousTank);
   ASSERT_EQ(s.bodies.size(), 5u);
   EXPECT_EQ(s.bodies[0].shape.parts.size(), 2u);
   EXPECT_EQ(s.bodies[0].shape.parts[1].orientation_deg.z(), 10.0);

@@ -59,16 +59,22 @@ ElectrodePair CentredEmitter() {
 
 // Exact self-resistance of a pair of small spheres of radius a in the box: per electrode
 // 1/(4 pi sigma a) plus the regular part of G at the electrode, minus twice the coupling.
-// The regular part is G(e + d, e) - 1/(4 pi sigma d) at d = 2 mm (it varies by
-// O(d^2 / L^3), < 1e-4 of the total).
+// The regular part is the mean of G(e +- d u, e) - 1/(4 pi sigma d) over the six axis
+// directions u at d = 2 mm: the odd (gradient) terms cancel, what is left is O(d^2 / L^3)
+// relative, < 1e-6 of the total.
 double ExactSelf(const ElectrodePair& p) {
   const double d = 2e-3;
   double r = 0;
   for (const Electrode* e : {&p.plus, &p.minus}) {
-    const Eigen::Vector3d off = e->p_W + Eigen::Vector3d(d, 0, 0);
-    r += 1 / (4 * 3.141592653589793 * kSigma * e->radius) +
-         testing::NeumannBoxGreen(kTank, kSigma, off, e->p_W) -
-         1 / (4 * 3.141592653589793 * kSigma * d);
+    double regular = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double sign : {-1.0, 1.0}) {
+        const Eigen::Vector3d off = e->p_W + sign * d * Eigen::Vector3d::Unit(axis);
+        regular += testing::NeumannBoxGreen(kTank, kSigma, off, e->p_W) -
+                   1 / (4 * 3.141592653589793 * kSigma * d);
+      }
+    }
+    r += 1 / (4 * 3.141592653589793 * kSigma * e->radius) + regular / 6;
   }
   return r - 2 * testing::NeumannBoxGreen(kTank, kSigma, p.plus.p_W, p.minus.p_W);
 }
@@ -78,9 +84,12 @@ double Exact(const ElectrodePair& e, const ElectrodePair& r) {
                                      r.minus.p_W);
 }
 
-// R for every receiver at cell size h.
-std::vector<double> Numerical(double h) {
-  FieldSolver solver(testing::TankSpec(kTank, h, kSigma));
+// R for every receiver at cell size h, then the two emitters' self-resistances.
+std::vector<double> Numerical(double h,
+                              TransferCalibration calibration = TransferCalibration::kNone) {
+  FieldSpec spec = testing::TankSpec(kTank, h, kSigma);
+  spec.calibration = calibration;
+  FieldSolver solver(spec);
   solver.Update({});
   std::vector<ElectrodePair> rx;
   for (const Case& c : Receivers()) rx.push_back(c.receiver);
@@ -124,8 +133,9 @@ TEST_F(TankExact, SelfResistanceWithTheSubgridCorrectionMatchesSmallSpheres) {
   // The corrected grid value against two spheres of radius a (1 mm at cell corners, 0.5 mm
   // at cell centres). The correction removes the 1/a singularity exactly; what is left is
   // the grid's error in the pair's mutual and wall terms (second order in h), small
-  // against the self terms: measured <= 4e-4; 2e-3 allows for the regular-part estimate.
-  constexpr double kSelfTol = 2e-3;
+  // against the self terms: measured <= 5.2e-5 at 1 cm, 1.2e-5 at 5 mm; 2e-4 leaves room
+  // for the reference's regular-part estimate (< 1e-6) and rounding by a factor 4.
+  constexpr double kSelfTol = 2e-4;
   const size_t n = Receivers().size();
   for (int level : {1, 2}) {
     EXPECT_NEAR(TankExactNumerical(level, n) / ExactSelf(Emitter()), 1.0, kSelfTol) << level;
@@ -170,6 +180,26 @@ TEST_F(TankExact, RichardsonExtrapolationRemovesTheSecondOrderError) {
     EXPECT_LT(std::abs(rich / Exact(Emitter(), Receivers()[r].receiver) - 1), kTol)
         << Receivers()[r].name;
   }
+}
+
+TEST(TankExactCalibrated, EveryPairIsWithinPointOnePercentAtOneCentimetre) {
+  // FieldSpec::calibration = kHomogeneousTank through FieldSolver::SolveTransfer: in this
+  // water-only tank the correction R_exact,hom - R_num,hom (Ewald sum minus the grid's mode
+  // sum, neither a linear solve) leaves only rounding, so every pair, including the collinear
+  // ones that are 5-7% off uncalibrated, must meet the 0.1% at h = 1 cm. This checks
+  // the wiring and the stencils handed over; the calibration's accuracy with an obstacle is
+  // measured in tank_calibration_test.cc.
+  constexpr double kTol = 1e-3;  // the target at h = 1 cm
+  const std::vector<double> cal = Numerical(0.01, TransferCalibration::kHomogeneousTank);
+  const auto cases = Receivers();
+  for (size_t r = 0; r < cases.size(); ++r) {
+    EXPECT_LT(std::abs(cal[r] / Exact(Emitter(), cases[r].receiver) - 1), kTol) << cases[r].name;
+  }
+  // Self-resistances become those of small spheres in the tank: exact up to ExactSelf's
+  // regular-part estimate (< 1e-6), against 2-5e-5 uncalibrated.
+  constexpr double kSelfTol = 5e-6;
+  EXPECT_NEAR(cal[cases.size()] / ExactSelf(Emitter()), 1.0, kSelfTol);
+  EXPECT_NEAR(cal[cases.size() + 1] / ExactSelf(CentredEmitter()), 1.0, kSelfTol);
 }
 
 }  // namespace
