@@ -25,6 +25,8 @@ void RasterOptions::Validate() const {
 
 namespace {
 
+constexpr int kMaxSubsamples = 16;  // RasterOptions::subsamples range, upper end
+
 // A shape as the rasteriser sees it: conductivity after the contrast cap, insulator flag.
 struct Material {
   const Shape* shape;
@@ -139,45 +141,113 @@ class Sampler {
     return f;
   }
 
-  // Conductivity of the dual box of a face normal to `axis` as parallel columns in series:
-  // for every transverse sample column, the series resistance of its s samples along the
-  // axis (resistivities mixed by occupancy, so a column crossing a plane interface has
-  // exactly the resistance of its two parts), then the columns in parallel. Exact for
-  // interfaces normal or parallel to the axis. Insulators count as water here (the
-  // open-area fraction handles them).
-  double ColumnConductivity(const Eigen::Vector3d& centre,
-                            int axis,
-                            const std::vector<int>& candidates,
-                            double sigma_water,
-                            bool two_d) const {
+  // Effective conductivity [S/m] of the dual box of a face normal to `axis` (the h^3 box
+  // centred on the face; a prism of the sheet depth in 2D), from its s^3 (s^2) samples: the
+  // dissipation-matched scalar of the file comment,
+  //   sigma = ((1 - <n_a^2>) M + D^2 <n_a^2> H) / ((1 - <n_a^2>) + D^2 <n_a^2>),
+  //   D = sigma_c / H,
+  // with M the arithmetic mean of the samples, H their harmonic mean across the face
+  // (extrapolated to a zero transverse footprint), sigma_c the conductors' mean conductivity
+  // in the box and <n_a^2> the mean squared axis component of the interface normal. Exact
+  // for interfaces normal (H) or parallel (M) to the axis. Each sample mixes by occupancy o:
+  // o sigma_c + (1 - o) sigma_w into M, o / sigma_c + (1 - o) / sigma_w into H. Insulators
+  // count as water here (the open-area fraction handles them).
+  double FaceConductivity(const Eigen::Vector3d& centre,
+                          int axis,
+                          const std::vector<int>& candidates,
+                          double sigma_water,
+                          bool two_d) const {
     const int b = (axis + 1) % 3, c = (axis + 2) % 3;
-    const int nb = (two_d && b == 2) ? 1 : s_, nc = (two_d && c == 2) ? 1 : s_;
-    std::vector<int> conductors;
-    for (int m : candidates) {
-      if (!materials_[m].insulator) conductors.push_back(m);
-    }
-    double sum = 0;
-    for (int ic = 0; ic < nc; ++ic) {
-      for (int ib = 0; ib < nb; ++ib) {
-        double resistance = 0;
+    const int n_b = (two_d && b == 2) ? 1 : s_, n_c = (two_d && c == 2) ? 1 : s_;
+    const int dirs[3] = {axis, b, c};  // lattice index d runs along world axis dirs[d]
+    const int counts[3] = {s_, n_b, n_c};
+    double sum_sigma = 0, sum_rho = 0;  // of the samples' mixed conductivity, resistivity
+    // Column resistivities (mean along the axis) against the squared transverse offset q of
+    // the column, for the zero-footprint extrapolation of H (see the file comment).
+    double sum_r = 0, sum_rq = 0, sum_q = 0, sum_qq = 0;
+    double r_min = std::numeric_limits<double>::infinity(), r_max = 0;
+    double conductor_occupancy = 0, conductor_sigma = 0;  // sum of o, sum of o sigma_c
+    // The samples' mixed conductivities, for the interface orientation below.
+    std::array<double, kMaxSubsamples * kMaxSubsamples * kMaxSubsamples> samples;
+    for (int ic = 0; ic < n_c; ++ic) {
+      for (int ib = 0; ib < n_b; ++ib) {
+        double column_rho = 0;
         for (int ia = 0; ia < s_; ++ia) {
+          const int idx[3] = {ia, ib, ic};
           Eigen::Vector3d p = centre;
-          p[axis] += ((ia + 0.5) / s_ - 0.5) * h_;
-          if (nb > 1) p[b] += ((ib + 0.5) / s_ - 0.5) * h_;
-          if (nc > 1) p[c] += ((ic + 0.5) / s_ - 0.5) * h_;
-          double remaining = 1.0, resistivity = 0;
-          for (int m : conductors) {
-            const double take =
-                std::min(remaining, Occupancy(SignedDistance(*materials_[m].shape, p)));
-            resistivity += take / materials_[m].sigma;
-            remaining -= take;
+          double offset[3] = {0, 0, 0};  // in units of h
+          for (int d = 0; d < 3; ++d) {
+            if (counts[d] > 1) offset[d] = (idx[d] + 0.5) / s_ - 0.5;
+            p[dirs[d]] += offset[d] * h_;
           }
-          resistance += resistivity + remaining / sigma_water;
+          double remaining = 1.0, sigma = 0, rho = 0;
+          for (int m : candidates) {
+            const Material& mat = materials_[m];
+            if (mat.insulator) continue;
+            const double take = std::min(remaining, Occupancy(SignedDistance(*mat.shape, p)));
+            sigma += take * mat.sigma;
+            rho += take / mat.sigma;
+            remaining -= take;
+            conductor_occupancy += take;
+            conductor_sigma += take * mat.sigma;
+          }
+          sigma += remaining * sigma_water;
+          rho += remaining / sigma_water;
+          sum_sigma += sigma;
+          sum_rho += rho;
+          column_rho += rho / s_;
+          samples[ia + s_ * (ib + n_b * ic)] = sigma;
         }
-        sum += s_ / resistance;
+        const double ob = n_b > 1 ? (ib + 0.5) / s_ - 0.5 : 0.0;
+        const double oc = n_c > 1 ? (ic + 0.5) / s_ - 0.5 : 0.0;
+        const double q = ob * ob + oc * oc;
+        sum_r += column_rho;
+        sum_rq += column_rho * q;
+        sum_q += q;
+        sum_qq += q * q;
+        r_min = std::min(r_min, column_rho);
+        r_max = std::max(r_max, column_rho);
       }
     }
-    return sum / (nb * nc);
+    if (conductor_occupancy <= 0) return sigma_water;
+    const double count = static_cast<double>(s_) * n_b * n_c;
+    const double mean = sum_sigma / count;  // M [S/m]
+    // H [S/m]: the columns' mean resistivity fitted as r0 + k q (least squares; linear terms
+    // in the offsets drop out on the symmetric lattice) and taken at q = 0, clamped to the
+    // columns' range. Removes the O(h^2 / R) bias of the box mean at a surface of curvature
+    // radius R. With s = 2 every column has the same q and this is the plain mean.
+    const double columns = static_cast<double>(n_b) * n_c;
+    const double var_q = sum_qq / columns - (sum_q / columns) * (sum_q / columns);
+    double rho0 = sum_r / columns;
+    if (var_q > 1e-12) {
+      const double k = (sum_rq / columns - rho0 * sum_q / columns) / var_q;
+      rho0 = std::clamp(rho0 - k * sum_q / columns, r_min, r_max);
+    }
+    const double harmonic = 1.0 / rho0;
+    const double sigma_c = conductor_sigma / conductor_occupancy;
+    // <n_a^2> over the interface in the box: the share of the axis in the sum of squared
+    // sample differences (sum over the box of (d sigma / dx_d)^2 per direction d). Exact for a
+    // plane; for a curved interface the mean over its normals in the box (the least-squares
+    // scalar of a box holding several orientations), which keeps the rule smooth where a
+    // curved surface turns parallel to the axis.
+    double squares[3] = {0, 0, 0};
+    const int strides[3] = {1, s_, s_ * n_b};
+    for (int ic = 0; ic < n_c; ++ic)
+      for (int ib = 0; ib < n_b; ++ib)
+        for (int ia = 0; ia < s_; ++ia) {
+          const int idx[3] = {ia, ib, ic};
+          const int i = ia + s_ * (ib + n_b * ic);
+          for (int d = 0; d < 3; ++d) {
+            if (idx[d] + 1 >= counts[d]) continue;
+            const double diff = samples[i + strides[d]] - samples[i];
+            squares[d] += diff * diff;
+          }
+        }
+    const double total_squares = squares[0] + squares[1] + squares[2];
+    const double na2 = total_squares > 0 ? squares[0] / total_squares : 1.0;
+    const double d = sigma_c / harmonic;
+    const double w_h = d * d * na2, w_m = 1.0 - na2;
+    return (w_m * mean + w_h * harmonic) / (w_m + w_h);
   }
 
  private:
@@ -375,7 +445,7 @@ ConductivityMap RasteriseConductivity(const Grid& grid,
         bool any_conductor = false;
         for (int m : list) any_conductor |= !materials[m].insulator;
         if (any_conductor && open > 0) {
-          sigma_eff = sampler.ColumnConductivity(p, a, list, sigma_water, two_d);
+          sigma_eff = sampler.FaceConductivity(p, a, list, sigma_water, two_d);
         }
         conductance = sigma_eff * open * thickness;
       }

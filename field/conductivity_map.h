@@ -20,12 +20,47 @@
 ///   O(kWeakCellFraction) relative (far below a motion step's change), so motion stays
 ///   smooth (tests/field/moving_box_test.cc). Neighbours weakened by a dropped cell are
 ///   checked again until none is left.
-/// - Conductors (conductivity > 0): the dual box of each face (h^3 centred on the face,
-///   spanning the two half cells) is cut into s x s columns along the face normal; each
-///   column is the series resistance of its s samples (resistivities mixed by occupancy),
-///   the columns are in parallel. Exact for interfaces normal or parallel to the face
-///   (tests/field/bar_resistor_test.cc). Measured at radius/h = 6 for a 100x conducting
-///   sphere: 2-5% error in the perturbation (insulators: < 0.6%), see sphere_test.cc.
+/// - Conductors (conductivity > 0): each face gets the effective conductivity of its dual box
+///   (h^3 centred on the face, spanning the two half cells; in 2D the prism of the sheet
+///   depth) from s^3 samples of the ramp occupancy o, each mixed as o sigma_c + (1 - o) sigma_w
+///   (conductivity) and o / sigma_c + (1 - o) / sigma_w (resistivity):
+///     sigma_face = ((1 - <n_a^2>) M + D^2 <n_a^2> H) / ((1 - <n_a^2>) + D^2 <n_a^2>),
+///     D = sigma_c / H,
+///   M the arithmetic mean of the samples (exact along an interface), H the harmonic mean
+///   across the face (exact through it), sigma_c the conductors' conductivity in the box,
+///   <n_a^2> the mean squared face-axis component of the interface normal (from the squared
+///   sample differences per direction: exact for a plane, averaged over a curved patch).
+///   Derivation: for a locally flat interface and a uniform field E_in in the conductor
+///   (whose water-side normal field is D times larger), this is the scalar that minimises
+///   the mean squared error of the face flux (equivalently: matches the mean dissipation)
+///   over all directions of E_in. At low contrast (D -> 1) it is the projected anisotropic
+///   rule n_a^2 H + (1 - n_a^2) M; at high contrast it is H except for faces exactly along
+///   a flat interface. H is taken from the columns' mean resistivities fitted as r0 + k q
+///   (q = squared transverse offset of the column) at q = 0: the plain box mean would see a
+///   convex surface O(h^2 / R) too far away (a -1% dipole at radius/h = 6).
+///   Root cause of the former model's error (columns of series samples in parallel): for a
+///   face cut obliquely by a high-contrast interface, the columns that run almost wholly in
+///   the conductor dominate (their mean conductance grows like ln(contrast)), and a curved
+///   surface's partial cells were tied to the conductor by their tangential faces, so the
+///   body acted too large: error +4.5% in the dipole at radius/h = 6 and contrast 100, +7% at
+///   1e4, growing with s (it converged to that bias, not to 0: s = 2/4/8/16 gave 2.5/5.5/
+///   6.3/6.8%), order only ~0.7 in h. The projected anisotropic rule alone (off-diagonal
+///   terms dropped by the 7-point stencil) was worse (+30%), plain H was -1.5..-4%.
+///   Exact for layers normal or parallel to the face axis (tests/field/bar_resistor_test.cc;
+///   the column model was 8% off for the parallel one). Measured error of the perturbation
+///   at radius/h = 6 (tests/field/sphere_test.cc; uniform field, r >= 1.5 a / at 1.25 a; source
+///   and sink at 2a, r >= 1.5 a; s = 4):
+///       contrast   uniform r>=1.5a   uniform 1.25a   source r>=1.5a   (column model, uniform)
+///       10         0.84%             2.7%            0.33%            0.94% (2.9% at 1.25a)
+///       100        0.68%             1.9%            0.27%            5.5%
+///       1e4        0.64%             1.7%            0.27%            7.6%
+///       (insulators, unchanged: 0.54%, 1.6%, 0.31%)
+///   Staircase: 3.9% at contrast 100. The dipole moment (r = 3 a) converges at second order:
+///   contrast 100, radius/h = 4/6/8/12: -0.64/-0.35/-0.17/-0.09% (1e4: -0.59/-0.29/-0.13/
+///   -0.05%); results are independent of s for s >= 3 (s = 2 has no transverse fit: 1.6% at
+///   contrast 10). Motion stays continuous; conductors show a
+///   cell-periodic cogging of at most 0.72 mean first difference per h/10 step
+///   (tests/field/smooth_motion_test.cc). Assembly cost is unchanged (same samples).
 /// - Contrast cap: conductor conductivities above max_contrast * sigma_water are used as
 ///   max_contrast * sigma_water (default 1e4). This keeps the matrix well conditioned; the
 ///   cost is a relative error of about 3/max_contrast in the polarisation of a perfectly

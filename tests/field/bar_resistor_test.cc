@@ -78,5 +78,29 @@ TEST(BarResistor, ConductingSlabAtAnOffGridPositionAddsItsExactSeriesResistance)
   EXPECT_LT(WorstError(solver, phi, resistance), kExactTol);
 }
 
+TEST(BarResistor, ConductingLayerParallelToTheCurrentAddsItsExactParallelConductance) {
+  // A layer of sigma1 along the whole bar, its top z1 off the cell faces: the face dual boxes
+  // it cuts have the interface parallel to the current, where the arithmetic (parallel)
+  // average is exact, so far from the ends (where the uniform injection redistributes over
+  // the layers; that transient decays like exp(-x / few cells)) the potential drops by
+  // I dx / (sigma (A - A1) + sigma1 A1) per length dx.
+  const double h = 0.01, sigma = 0.05, sigma1 = 1.3, z1 = 0.0137;
+  const double lx = 3.0, ly = 0.04, lz = 0.03;
+  FieldSolver solver(testing::TankSpec({lx, ly, lz}, h, sigma));
+  solver.Update({testing::Box("layer", {0.5 * lx, 0.5 * ly, 0.0}, {lx, ly, z1}, sigma1)});
+  const Eigen::VectorXd phi = BarPotential(solver);
+  const Grid& g = solver.model().grid;
+  const double conductance_per_length = sigma * ly * (lz - z1) + sigma1 * ly * z1;  // [S m]
+  constexpr int kFirst = 100, kLast = 200;  // cell planes 1 m from either end
+  const double exact = kCurrent * (kLast - kFirst) * h / conductance_per_length;
+  double worst = 0;
+  for (int k = 0; k < g.nz; ++k)
+    for (int j = 0; j < g.ny; ++j) {
+      const double v = phi[g.CellIndex(kFirst, j, k)] - phi[g.CellIndex(kLast, j, k)];
+      worst = std::max(worst, std::abs(v - exact) / exact);
+    }
+  EXPECT_LT(worst, kExactTol);
+}
+
 }  // namespace
 }  // namespace shoal::field

@@ -8,6 +8,10 @@
 // |D2| ~ J, about the change over a whole cell, i.e. several mean|D1|.
 // Assertion: max|D2| <= kSmoothness * mean|D1| (measured: 0.19 in 3D, 0.42 in 2D), and a
 // staircase map must fail it by a wide margin (measured: 2.8 in 3D, 6.0 in 2D).
+// Conducting spheres (100 x and 1e4 x water) move with a larger cell-periodic cogging
+// (D2 repeats every 10 steps, no isolated spike): max|D2| <= kConductorSmoothness * mean|D1|
+// (measured 0.39 / 0.30 in 3D, 0.72 / 0.36 in 2D; the former column rule gave 1.35 / 2.38
+// and 1.26 / 1.43), still far below a jump's several mean|D1|.
 
 #include <gtest/gtest.h>
 
@@ -26,6 +30,7 @@ using testing::Pair;
 constexpr double kH = 0.01;
 constexpr int kSteps = 31;  // 3 cells in steps of h/10
 constexpr double kSmoothness = 0.5;
+constexpr double kConductorSmoothness = 1.0;  // cogging of conductors, see above
 
 struct Roughness {
   double max_d2 = 0, mean_d1 = 0;
@@ -45,8 +50,9 @@ Roughness Measure(const std::vector<double>& v) {
 const ElectrodePair kEmitter = Pair("E", {0.035, 0.072, 0.12}, {0.035, 0.172, 0.12});
 const ElectrodePair kReceiver = Pair("R", {0.262, 0.043, 0.12}, {0.298, 0.198, 0.12});
 
-Shape Ball(int step) {
-  return testing::Sphere("ball", {0.15 + 0.1 * kH * step, 0.121, 0.119}, 0.061, 0.0);
+// The sphere at step k; conductivity 0 = insulator [S/m].
+Shape Ball(int step, double sigma = 0.0) {
+  return testing::Sphere("ball", {0.15 + 0.1 * kH * step, 0.121, 0.119}, 0.061, sigma);
 }
 
 FieldSpec Spec(bool two_d, RasterMethod method) {
@@ -56,10 +62,10 @@ FieldSpec Spec(bool two_d, RasterMethod method) {
 }
 
 // Receiver voltage per ampere along the path of the sphere.
-std::vector<double> Sweep(FieldSolver& solver) {
+std::vector<double> Sweep(FieldSolver& solver, double sigma = 0.0) {
   std::vector<double> v;
   for (int k = 0; k < kSteps; ++k) {
-    solver.Update({Ball(k)});
+    solver.Update({Ball(k, sigma)});
     v.push_back(solver.SolveTransfer({kEmitter}, {kReceiver}).R(0, 0));
   }
   return v;
@@ -93,6 +99,20 @@ TEST(SmoothMotion, InsulatingSphereMovesWithoutJumpsIn2DThroughUpdowns) {
   fresh.Update({Ball(kSteps - 1)});
   constexpr double kUpdownTol = 1e-9;  // the solver's residual limit after up/downdates
   EXPECT_NEAR(fresh.SolveTransfer({kEmitter}, {kReceiver}).R(0, 0) / v.back(), 1.0, kUpdownTol);
+}
+
+TEST(SmoothMotion, ConductingSpheresMoveWithoutJumps) {
+  // The conductor face rule (conductivity_map.h) at 100 x water and at the 1e4 cap, 3D and 2D.
+  for (bool two_d : {false, true}) {
+    for (double contrast : {100.0, 1e4}) {
+      FieldSolver solver(Spec(two_d, RasterMethod::kSmooth));
+      const Roughness r = Measure(Sweep(solver, contrast * 0.05));
+      std::printf("%s conductor %g x: ", two_d ? "2D" : "3D", contrast);
+      Report("smooth", r);
+      EXPECT_LT(r.ratio(), kConductorSmoothness)
+          << (two_d ? "2D" : "3D") << ", contrast " << contrast;
+    }
+  }
 }
 
 TEST(SmoothMotion, TheMeasureDetectsTheJumpsOfAStaircaseMap) {

@@ -1,6 +1,6 @@
-// Spheres against closed forms: an insulating and a conducting sphere in a uniform field
-// (perturbation E0 K a^3 cos(theta) / r^2, K = (s1 - s0) / (s1 + 2 s0)) and near a point
-// source and sink (the Legendre series). Radius a = 6 cells.
+// Spheres against closed forms: an insulating sphere and conducting ones (10, 100 and 1e4 x
+// water) in a uniform field (perturbation E0 K a^3 cos(theta) / r^2, K = (s1 - s0) /
+// (s1 + 2 s0)) and near a point source and sink (the Legendre series). Radius a = 6 cells.
 //
 // Quarter domain: the sphere's centre lies on the tank edge y = z = 0, whose two walls are
 // the symmetry planes of the full problem (zero normal current = mirror symmetry), so the
@@ -106,8 +106,12 @@ double UniformFieldReference(double e0, double k, const Eigen::Vector3d& p_W) {
   return DipoleMoment(k, e0) * BoxDipole(p_W);
 }
 
+// Conductor contrasts tested (sigma1 / sigma0): low, the main case, and the default cap.
+constexpr double kContrasts[3] = {10, 100, 1e4};
+
 struct Potentials {
-  Eigen::MatrixXd with_insulator, with_conductor, without;  // columns: bar, dipole
+  Eigen::MatrixXd with_insulator, without;  // columns: bar, dipole
+  Eigen::MatrixXd with_conductor[3];        // per kContrasts entry
 };
 
 class Spheres : public ::testing::Test {
@@ -130,8 +134,10 @@ class Spheres : public ::testing::Test {
     phi_.without = solver_->SolveCellCurrents(q);
     solver_->Update({testing::Sphere("insulator", {kXc, 0, 0}, kA, 0.0)});
     phi_.with_insulator = solver_->SolveCellCurrents(q);
-    solver_->Update({testing::Sphere("conductor", {kXc, 0, 0}, kA, kSigmaConductor)});
-    phi_.with_conductor = solver_->SolveCellCurrents(q);
+    for (int c = 0; c < 3; ++c) {
+      solver_->Update({testing::Sphere("conductor", {kXc, 0, 0}, kA, kContrasts[c] * kSigma0)});
+      phi_.with_conductor[c] = solver_->SolveCellCurrents(q);
+    }
   }
   static void TearDownTestSuite() { delete solver_; }
 
@@ -173,7 +179,11 @@ class Spheres : public ::testing::Test {
     return worst;
   }
 
-  static double SourceError(const Eigen::MatrixXd& with, double sigma1, bool print) {
+  // Max over samples with r >= r_min_over_a of |num - exact| / (largest |exact|).
+  static double SourceError(const Eigen::MatrixXd& with,
+                            double sigma1,
+                            bool print,
+                            double r_min_over_a) {
     const Eigen::Vector3d src(kB, 0, 0), snk(-kB, 0, 0);
     const double full = 4 * kSourceCurrent;
     const double k = (sigma1 - kSigma0) / (sigma1 + 2 * kSigma0);
@@ -197,6 +207,7 @@ class Spheres : public ::testing::Test {
     }
     double worst = 0;
     for (size_t i = 0; i < exact.size(); ++i) {
+      if (kSourceSamples[i].r_over_a < r_min_over_a) continue;
       const double err = (num[i] - exact[i]) / scale;
       if (print) {
         std::printf("  r/a %.2f theta %5.1f: perturbation %+.5e V, error %+.2e\n",
@@ -207,7 +218,6 @@ class Spheres : public ::testing::Test {
     return worst;
   }
 
-  static constexpr double kSigmaConductor = 100 * kSigma0;
   static FieldSolver* solver_;
   static Potentials phi_;
 };
@@ -218,10 +228,12 @@ Potentials Spheres::phi_;
 // image terms: 1% from r = 1.5 a (the bound; measured <= 0.54%), 2% at 1.25 a
 // (1.5 cells from the surface; measured 1.6%).
 constexpr double kInsulatorTol = 1e-2, kInsulatorNearTol = 2e-2;
-// Conductors (100 x water): the column model's error at radius/h = 6 is larger (measured
-// 2.8-5.5% in the uniform field, 0.4-3.3% near the sources); the 1% target is NOT met
-// for conductors at this resolution. This bound guards the measured level.
-constexpr double kConductorTol = 7e-2;
+// Conductors (10, 100, 1e4 x water; the face rule of conductivity_map.h): the same 1% from
+// r = 1.5 a (measured <= 0.79%, at contrast 10); 3% at 1.25 a, 1.5 cells from the surface,
+// where the trilinear read-out of the steep near field alone is 1.6% off (the insulator's
+// error there) and the near-surface field adds its own (measured 2.7% at contrast 10,
+// 1.9% at 100, 1.7% at 1e4).
+constexpr double kConductorTol = 1e-2, kConductorNearTol = 3e-2;
 
 TEST_F(Spheres, InsulatingSphereInAUniformField) {
   std::printf("insulating sphere, uniform field:\n");
@@ -229,19 +241,31 @@ TEST_F(Spheres, InsulatingSphereInAUniformField) {
   EXPECT_LT(UniformFieldError(phi_.with_insulator, 0.0, false, 1.25), kInsulatorNearTol);
 }
 
-TEST_F(Spheres, ConductingSphereInAUniformField) {
-  std::printf("conducting sphere (100 x water), uniform field:\n");
-  EXPECT_LT(UniformFieldError(phi_.with_conductor, kSigmaConductor, true, 1.25), kConductorTol);
+TEST_F(Spheres, ConductingSpheresInAUniformField) {
+  for (int c = 0; c < 3; ++c) {
+    const double sigma1 = kContrasts[c] * kSigma0;
+    std::printf("conducting sphere (%g x water), uniform field:\n", kContrasts[c]);
+    EXPECT_LT(UniformFieldError(phi_.with_conductor[c], sigma1, true, 1.5), kConductorTol)
+        << "contrast " << kContrasts[c];
+    EXPECT_LT(UniformFieldError(phi_.with_conductor[c], sigma1, false, 1.25), kConductorNearTol)
+        << "contrast " << kContrasts[c];
+  }
 }
 
 TEST_F(Spheres, InsulatingSphereNearAPointSourceMatchesTheLegendreSeries) {
   std::printf("insulating sphere, source and sink at 2a:\n");
-  EXPECT_LT(SourceError(phi_.with_insulator, 0.0, true), kInsulatorTol);
+  EXPECT_LT(SourceError(phi_.with_insulator, 0.0, true, 0.0), kInsulatorTol);
 }
 
-TEST_F(Spheres, ConductingSphereNearAPointSourceMatchesTheLegendreSeries) {
-  std::printf("conducting sphere, source and sink at 2a:\n");
-  EXPECT_LT(SourceError(phi_.with_conductor, kSigmaConductor, true), kConductorTol);
+TEST_F(Spheres, ConductingSpheresNearAPointSourceMatchTheLegendreSeries) {
+  for (int c = 0; c < 3; ++c) {
+    const double sigma1 = kContrasts[c] * kSigma0;
+    std::printf("conducting sphere (%g x water), source and sink at 2a:\n", kContrasts[c]);
+    EXPECT_LT(SourceError(phi_.with_conductor[c], sigma1, true, 1.5), kConductorTol)
+        << "contrast " << kContrasts[c];
+    EXPECT_LT(SourceError(phi_.with_conductor[c], sigma1, false, 1.25), kConductorNearTol)
+        << "contrast " << kContrasts[c];
+  }
 }
 
 }  // namespace
