@@ -27,6 +27,11 @@ endif()
 if(SHOAL_SANITIZE)
   add_compile_options(-fsanitize=${SHOAL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${SHOAL_SANITIZE})
+  # GCC 12 reports std::regex / std::function internals as maybe-uninitialized when the
+  # sanitizers' instrumentation defeats its flow analysis (GCC bug 105562); not our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 
 # ---- Dependencies (all from Debian packages; see tools/setup.sh) ----------------------------
