@@ -9,6 +9,7 @@
 
 #include "common/error.h"
 #include "common/random.h"
+#include "tests/field/internal/dense_operator.h"
 
 namespace shoal::field {
 namespace {
@@ -52,30 +53,7 @@ FaceSystem RandomSystem(int nx, int ny, int nz, uint64_t seed, double inactive_f
   return s;
 }
 
-// Independent dense assembly of the FaceSystem operator restricted to active cells
-// (inactive rows: identity), straight from face_system.h's definition.
-Eigen::MatrixXd DenseOperator(const FaceSystem& s) {
-  const int n = s.num_cells();
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-  auto couple = [&](int a, int b, double g) {
-    if (!s.active[a] || !s.active[b]) return;
-    A(a, a) += g;
-    A(b, b) += g;
-    A(a, b) -= g;
-    A(b, a) -= g;
-  };
-  for (int k = 0; k < s.nz; ++k)
-    for (int j = 0; j < s.ny; ++j)
-      for (int i = 0; i < s.nx; ++i) {
-        const int c = s.CellIndex(i, j, k);
-        if (i > 0) couple(c, c - 1, s.gx[s.XFace(i, j, k)]);
-        if (j > 0) couple(c, c - s.nx, s.gy[s.YFace(i, j, k)]);
-        if (k > 0) couple(c, c - s.nx * s.ny, s.gz[s.ZFace(i, j, k)]);
-        if (!s.active[c]) A(c, c) = 1;
-      }
-  A(s.ground_cell, s.ground_cell) += s.ground_conductance;
-  return A;
-}
+using testing::DenseOperator;
 
 Eigen::MatrixXd RandomRhs(const FaceSystem& s, int cols, uint64_t seed) {
   Rng rng(seed);

@@ -11,6 +11,7 @@
 
 #include "common/error.h"
 #include "field/cholmod_solver.h"
+#include "tests/field/internal/dense_operator.h"
 
 namespace shoal::field {
 namespace {
@@ -59,31 +60,7 @@ FaceSystem UniformWithBlock(int nx, int ny, int nz, const Block& block) {
   return s;
 }
 
-/// The FaceSystem's operator as a dense matrix over all cells; inactive cells get identity
-/// rows, which leaves the active block (the operator proper) unchanged because no open face
-/// touches an inactive cell in these systems.
-Eigen::MatrixXd DenseOperator(const FaceSystem& s) {
-  const int n = s.num_cells();
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
-  auto couple = [&](int c, int d, double g) {
-    a(c, c) += g;
-    a(d, d) += g;
-    a(c, d) -= g;
-    a(d, c) -= g;
-  };
-  for (int k = 0; k < s.nz; ++k)
-    for (int j = 0; j < s.ny; ++j)
-      for (int i = 0; i < s.nx; ++i) {
-        const int c = s.CellIndex(i, j, k);
-        if (i > 0) couple(c, s.CellIndex(i - 1, j, k), s.gx[s.XFace(i, j, k)]);
-        if (j > 0) couple(c, s.CellIndex(i, j - 1, k), s.gy[s.YFace(i, j, k)]);
-        if (k > 0) couple(c, s.CellIndex(i, j, k - 1), s.gz[s.ZFace(i, j, k)]);
-      }
-  a(s.ground_cell, s.ground_cell) += s.ground_conductance;
-  for (int c = 0; c < n; ++c)
-    if (!s.active[c]) a(c, c) = 1.0;
-  return a;
-}
+using testing::DenseOperator;
 
 /// Unit current dipoles: +1 A into one cell, -1 A out of another, one per column.
 Eigen::MatrixXd Dipoles(const FaceSystem& s, const std::vector<std::pair<int, int>>& pairs) {

@@ -13,6 +13,7 @@
 #include "field/field_solver.h"
 #include "field/pfmg_solver.h"
 #include "tests/field/internal/field_test_util.h"
+#include "tests/field/internal/dense_operator.h"
 
 namespace shoal::field {
 namespace {
@@ -51,29 +52,7 @@ FaceSystem TankWithHole(int nx, int ny, int nz) {
   return s;
 }
 
-// Independent dense operator from face_system.h's definition (inactive rows: identity).
-Eigen::MatrixXd DenseOperator(const FaceSystem& s) {
-  const int n = s.num_cells();
-  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
-  auto couple = [&](int a, int b, double g) {
-    if (!s.active[a] || !s.active[b]) return;
-    A(a, a) += g;
-    A(b, b) += g;
-    A(a, b) -= g;
-    A(b, a) -= g;
-  };
-  for (int k = 0; k < s.nz; ++k)
-    for (int j = 0; j < s.ny; ++j)
-      for (int i = 0; i < s.nx; ++i) {
-        const int c = s.CellIndex(i, j, k);
-        if (i > 0) couple(c, c - 1, s.gx[s.XFace(i, j, k)]);
-        if (j > 0) couple(c, c - s.nx, s.gy[s.YFace(i, j, k)]);
-        if (k > 0) couple(c, c - s.nx * s.ny, s.gz[s.ZFace(i, j, k)]);
-        if (!s.active[c]) A(c, c) = 1;
-      }
-  A(s.ground_cell, s.ground_cell) += s.ground_conductance;
-  return A;
-}
+using testing::DenseOperator;
 
 // Electrode-pair-like vectors: +w on two cells, -w on two others; one term on an inactive
 // cell (ignored by the solvers, zeroed in the reference).
