@@ -114,7 +114,9 @@ class FieldSolver {
   /// Transfer resistances between every emitter and every receiver pair, and the emitters'
   /// self-resistances, from LinearSolver::SolveBilinear with one source per emitter pair and
   /// one reading per receiver pair and per emitter pair (CHOLMOD: sparse forward solves, no
-  /// full potential; PFMG: one cold-started multi-RHS solve, read). Requires Update().
+  /// full potential; PFMG: one multi-RHS solve warm-started from the previous call's
+  /// potentials, read). Adds the calibration if spec.calibration asks for it. Requires
+  /// Update().
   /// Throws InputError if an electrode is outside the water, inside an insulator or in a
   /// sealed-off pocket (naming it), NumericalError if the solve fails.
   TransferResult SolveTransfer(const std::vector<ElectrodePair>& emitters,
