@@ -19,6 +19,7 @@
 #include "field/cholmod_solver.h"
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
+#include "tests/field/internal/roughness.h"
 
 namespace shoal::field {
 namespace {
@@ -50,20 +51,8 @@ Shape RotatedBox(double x, double angle_deg) {
   return testing::Box("box", {x, 0.1513, 0.15}, {kHalf, kHalf, kHalf}, 0.0, R);
 }
 
-struct Roughness {
-  double max_d2 = 0, mean_d1 = 0;
-  double ratio() const { return max_d2 / mean_d1; }
-};
-
-Roughness Measure(const std::vector<double>& v) {
-  Roughness r;
-  for (size_t k = 0; k + 1 < v.size(); ++k) r.mean_d1 += std::abs(v[k + 1] - v[k]);
-  r.mean_d1 /= v.size() - 1;
-  for (size_t k = 0; k + 2 < v.size(); ++k) {
-    r.max_d2 = std::max(r.max_d2, std::abs(v[k + 2] - 2 * v[k + 1] + v[k]));
-  }
-  return r;
-}
+using testing::Measure;
+using testing::Roughness;
 
 double Transfer(FieldSolver& solver, const std::vector<Shape>& shapes) {
   solver.Update(shapes);

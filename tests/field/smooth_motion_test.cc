@@ -21,6 +21,7 @@
 #include "field/cholmod_solver.h"
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
+#include "tests/field/internal/roughness.h"
 
 namespace shoal::field {
 namespace {
@@ -32,20 +33,8 @@ constexpr int kSteps = 31;  // 3 cells in steps of h/10
 constexpr double kSmoothness = 0.5;
 constexpr double kConductorSmoothness = 1.0;  // cogging of conductors, see above
 
-struct Roughness {
-  double max_d2 = 0, mean_d1 = 0;
-  double ratio() const { return max_d2 / mean_d1; }
-};
-
-Roughness Measure(const std::vector<double>& v) {
-  Roughness r;
-  for (size_t k = 0; k + 1 < v.size(); ++k) r.mean_d1 += std::abs(v[k + 1] - v[k]);
-  r.mean_d1 /= v.size() - 1;
-  for (size_t k = 0; k + 2 < v.size(); ++k) {
-    r.max_d2 = std::max(r.max_d2, std::abs(v[k + 2] - 2 * v[k + 1] + v[k]));
-  }
-  return r;
-}
+using testing::Measure;
+using testing::Roughness;
 
 const ElectrodePair kEmitter = Pair("E", {0.035, 0.072, 0.12}, {0.035, 0.172, 0.12});
 const ElectrodePair kReceiver = Pair("R", {0.262, 0.043, 0.12}, {0.298, 0.198, 0.12});
