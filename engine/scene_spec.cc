@@ -17,7 +17,7 @@ struct NameTable;
   };
 
 SHOAL_NAME_TABLE(FieldSolver, {FieldSolver::kAuto, "auto"}, {FieldSolver::kCholmod, "cholmod"},
-                 {FieldSolver::kPfmg, "pfmg"})
+                 {FieldSolver::kPfmg, "pfmg"}, {FieldSolver::kMultigrid, "multigrid"})
 SHOAL_NAME_TABLE(FieldCalibration, {FieldCalibration::kNone, "none"},
                  {FieldCalibration::kHomogeneousTank, "homogeneous-tank"})
 SHOAL_NAME_TABLE(CouplingModel, {CouplingModel::kHardware, "hardware"},

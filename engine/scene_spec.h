@@ -86,7 +86,7 @@ struct TankSpec {
 // [field]
 
 /// `field.solver`.
-enum class FieldSolver { kAuto, kCholmod, kPfmg };
+enum class FieldSolver { kAuto, kCholmod, kPfmg, kMultigrid };
 
 /// `field.calibration`: what is added to the grid's transfer resistances
 /// (field::TransferCalibration).
@@ -120,7 +120,7 @@ struct FieldSpec {
   /// [m] sheet thickness of a 2D field (conductance per square = sigma * water_depth),
   /// (0, tank.size.z]. Default: tank.size.z. Ignored in 3D.
   double water_depth = 0.3;
-  FieldSolver solver = FieldSolver::kAuto;  ///< auto: CHOLMOD in 2D / small 3D, PFMG above
+  FieldSolver solver = FieldSolver::kAuto;  ///< auto: CHOLMOD in 2D / small 3D, multigrid above
   double tolerance = 1e-8;    ///< relative residual of iterative solves, [1e-14, 1e-3]
   /// Homogeneous-tank calibration of the transfer resistances (off by default: an electrode
   /// on a hull sits next to an insulator, which the calibration assumes away).

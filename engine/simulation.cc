@@ -186,10 +186,12 @@ struct Simulation::Impl {
     if (two_d) size.z() = f.water_depth;
     grid = field::MakeTankGrid(-size / 2, size, f.cell_size, two_d, f.loc.Of("cell_size"));
     // Solver choice: the strategy of field/solver_strategy.h with this scene's load.
-    strategy.kind = f.solver == FieldSolver::kCholmod ? field::SolverKind::kCholmod
-                    : f.solver == FieldSolver::kPfmg  ? field::SolverKind::kPfmg
-                                                      : field::SolverKind::kAuto;
+    strategy.kind = f.solver == FieldSolver::kCholmod     ? field::SolverKind::kCholmod
+                    : f.solver == FieldSolver::kPfmg      ? field::SolverKind::kPfmg
+                    : f.solver == FieldSolver::kMultigrid ? field::SolverKind::kMultigrid
+                                                          : field::SolverKind::kAuto;
     strategy.pfmg.relative_tolerance = f.tolerance;
+    strategy.multigrid.relative_tolerance = f.tolerance;
     int emitters = 0;
     for (const DeviceSpec& d : scene.devices) emitters += (d.mode == DeviceMode::kCurrent || d.emit);
     strategy.rhs_per_update = std::max(1, emitters);

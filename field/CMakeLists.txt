@@ -8,6 +8,7 @@ set(SHOAL_FIELD_SOURCES
   conductivity_map.cc
   cholmod_solver.cc
   pfmg_solver.cc
+  multigrid_solver.cc
   solver_strategy.cc
   field_solver.cc
   vti_writer.cc
@@ -15,6 +16,8 @@ set(SHOAL_FIELD_SOURCES
   lattice_box_green.cc
   tank_calibration.cc
   internal/lattice_green.cc
+  internal/face_system_check.cc
+  internal/newly_active_guess.cc
 )
 add_library(shoal_field ${SHOAL_FIELD_SOURCES})
 target_include_directories(shoal_field PUBLIC ${PROJECT_SOURCE_DIR})

@@ -15,6 +15,8 @@
 #include <thread>
 
 #include "common/error.h"
+#include "field/internal/face_system_check.h"
+#include "field/internal/newly_active_guess.h"
 
 namespace shoal::field {
 namespace {
@@ -83,30 +85,6 @@ constexpr double kTrueResidualFloor = 1e-12;
 // Stencil entry order: centre, then -x, +x, -y, +y, -z, +z (the last two only in 3D).
 constexpr int kOffsets[7][3] = {{0, 0, 0},  {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
                                 {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
-
-/// Throws InputError if the system's arrays do not match its grid or the ground is unusable.
-void CheckSystem(const FaceSystem& s) {
-  if (s.nx < 1 || s.ny < 1 || s.nz < 1) {
-    std::ostringstream m;
-    m << "field grid " << s.nx << "x" << s.ny << "x" << s.nz << ": every axis needs >= 1 cell";
-    throw InputError(m.str());
-  }
-  const long n = long{s.nx} * s.ny * s.nz;
-  const bool three_d = s.nz > 1;
-  if (static_cast<long>(s.active.size()) != n ||
-      static_cast<long>(s.gx.size()) != long{s.nx + 1} * s.ny * s.nz ||
-      static_cast<long>(s.gy.size()) != long{s.nx} * (s.ny + 1) * s.nz ||
-      static_cast<long>(s.gz.size()) != (three_d ? long{s.nx} * s.ny * (s.nz + 1) : 0L)) {
-    throw InputError("FaceSystem: array sizes do not match the grid dimensions");
-  }
-  if (s.ground_cell < 0 || s.ground_cell >= n || !s.active[s.ground_cell] ||
-      !(s.ground_conductance > 0)) {
-    std::ostringstream m;
-    m << "FaceSystem: ground cell " << s.ground_cell << " with g0 = " << s.ground_conductance
-      << " S; must be an active cell with g0 > 0";
-    throw InputError(m.str());
-  }
-}
 
 }  // namespace
 
@@ -212,7 +190,7 @@ double PfmgSolver::EstimateMemoryBytes(long num_cells, bool three_d, int lanes) 
 void PfmgSolver::Setup(const FaceSystem& system) {
   const auto start = Clock::now();
   const bool thread_multiple = EnsureRuntime();
-  CheckSystem(system);
+  internal::CheckFaceSystem(system);
   const long n = system.num_cells();
   const bool three_d = system.nz > 1;
 
@@ -371,7 +349,7 @@ void PfmgSolver::Update(const FaceSystem& system, const std::vector<int>& change
     return;
   }
   const auto start = Clock::now();
-  CheckSystem(system);
+  internal::CheckFaceSystem(system);
   const long n = system.num_cells();
   Hypre& h = *hypre_;
   for (int c : changed_cells) {
@@ -423,41 +401,6 @@ void PfmgSolver::Update(const FaceSystem& system, const std::vector<int>& change
   stats_.update_seconds += SecondsSince(start);
 }
 
-void PfmgSolver::FillNewlyActiveGuess(Lane& lane) const {
-  // Each newly active cell takes the mean guess of its face neighbours that already had a
-  // value; a few sweeps reach cells deeper in a vacated region. Without this, a body moving
-  // by one cell leaves a sheet of 0 V cells in the warm start and PCG gains nothing from it.
-  if (newly_active_.empty()) return;
-  lane.fill_pending.assign(active_.size(), 0);
-  for (int c : newly_active_) lane.fill_pending[c] = 1;
-  const int offsets[6] = {-1, 1, -nx_, nx_, -nx_ * ny_, nx_ * ny_};
-  for (int sweep = 0; sweep < 4; ++sweep) {
-    bool any_left = false;
-    for (int c : newly_active_) {
-      if (!lane.fill_pending[c]) continue;
-      const int ijk[3] = {c % nx_, (c / nx_) % ny_, c / (nx_ * ny_)};
-      const int size[3] = {nx_, ny_, nz_};
-      double sum = 0;
-      int count = 0;
-      for (int e = 0; e < 6; ++e) {
-        const int d = e / 2, step = e % 2 ? 1 : -1;
-        if (ijk[d] + step < 0 || ijk[d] + step >= size[d]) continue;
-        const int nb = c + offsets[e];
-        if (!active_[nb] || lane.fill_pending[nb]) continue;
-        sum += lane.values[nb];
-        ++count;
-      }
-      if (count > 0) {
-        lane.values[c] = sum / count;
-        lane.fill_pending[c] = 0;
-      } else {
-        any_left = true;
-      }
-    }
-    if (!any_left) break;
-  }
-}
-
 PfmgSolver::ColumnResult PfmgSolver::SolveColumn(Lane& lane, const Eigen::MatrixXd& b,
                                                  Eigen::MatrixXd* x, Eigen::Index col) const {
   // Runs on a lane's thread: touches only `lane`, column `col` of *x, and const members.
@@ -492,7 +435,8 @@ PfmgSolver::ColumnResult PfmgSolver::SolveColumn(Lane& lane, const Eigen::Matrix
       const double guess = (*x)(c, col);
       values[c] = active_[c] && std::isfinite(guess) ? guess : 0.0;
     }
-    FillNewlyActiveGuess(lane);
+    internal::FillNewlyActiveGuess(nx_, ny_, nz_, active_, newly_active_, values.data(),
+                                   &lane.fill_pending);
     CheckHypre(HYPRE_StructVectorSetBoxValues(lane.x, lo, hi, values.data()),
                "StructVectorSetBoxValues(x)");
 

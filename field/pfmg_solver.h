@@ -147,7 +147,6 @@ class PfmgSolver final : public LinearSolver {
   void BuildLanePreconditioner(Lane& lane) const;
   ColumnResult SolveColumn(Lane& lane, const Eigen::MatrixXd& b, Eigen::MatrixXd* x,
                            Eigen::Index col) const;
-  void FillNewlyActiveGuess(Lane& lane) const;
 
   PfmgOptions options_;
   SolverStats stats_;

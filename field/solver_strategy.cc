@@ -29,6 +29,10 @@ constexpr double kSolveFlopRate = 1.5e9;
 // 1.7e-7..4.8e-7 s per cell for the PFMG setup (100x50x30 and 64^3).
 constexpr double kPfmgSolveSecondsPerCell = 6e-7;
 constexpr double kPfmgSetupSecondsPerCell = 3e-7;
+// Multigrid-PCG (tol 1e-10, 6..9 iterations warm): ~4e-7 s per cell per group of 4 right-hand
+// sides solved in lock step, and ~3e-8 s per cell to rebuild the hierarchy (100x50x30).
+constexpr double kMultigridSolveSecondsPerCellPerGroup = 4e-7;
+constexpr double kMultigridSetupSecondsPerCell = 3e-8;
 
 struct Fill {
   double nonzeros = 0;
@@ -87,15 +91,19 @@ std::string ToString(SolverKind kind) {
     case SolverKind::kAuto: return "auto";
     case SolverKind::kCholmod: return "cholmod";
     case SolverKind::kPfmg: return "pfmg";
+    case SolverKind::kMultigrid: return "multigrid";
   }
   return "?";
 }
 
 SolverKind ParseSolverKind(std::string_view name, const SourceLocation& where) {
-  for (SolverKind k : {SolverKind::kAuto, SolverKind::kCholmod, SolverKind::kPfmg}) {
+  for (SolverKind k :
+       {SolverKind::kAuto, SolverKind::kCholmod, SolverKind::kPfmg, SolverKind::kMultigrid}) {
     if (name == ToString(k)) return k;
   }
-  throw InputError(where, fmt::format("solver '{}' is unknown; allowed: auto, cholmod, pfmg", name));
+  throw InputError(
+      where,
+      fmt::format("solver '{}' is unknown; allowed: auto, cholmod, pfmg, multigrid", name));
 }
 
 void SolverStrategyOptions::Validate() const {
@@ -112,6 +120,7 @@ void SolverStrategyOptions::Validate() const {
   }
   cholmod.Validate();
   pfmg.Validate();
+  multigrid.Validate();
 }
 
 SolverEstimates EstimateSolverCosts(int nx, int ny, int nz, int rhs_per_update) {
@@ -131,6 +140,10 @@ SolverEstimates EstimateSolverCosts(int nx, int ny, int nz, int rhs_per_update) 
   e.pfmg_bytes = PfmgSolver::EstimateMemoryBytes(static_cast<long>(cells), three_d);
   e.pfmg_update_seconds =
       cells * (kPfmgSetupSecondsPerCell + rhs_per_update * kPfmgSolveSecondsPerCell);
+  const int groups = (rhs_per_update + kMultigridLanes - 1) / kMultigridLanes;
+  e.multigrid_bytes = MultigridSolver::EstimateMemoryBytes(static_cast<long>(cells), three_d);
+  e.multigrid_update_seconds =
+      cells * (kMultigridSetupSecondsPerCell + groups * kMultigridSolveSecondsPerCellPerGroup);
   return e;
 }
 
@@ -164,24 +177,31 @@ SolverChoice ChooseSolver(const SolverStrategyOptions& options, int nx, int ny, 
     choice.use_updown = false;
     choice.reason = fmt::format("{}: PFMG-PCG ({})", grid, why);
   };
+  auto multigrid = [&](const std::string& why) {
+    choice.kind = SolverKind::kMultigrid;
+    choice.use_updown = false;
+    choice.reason = fmt::format("{}: multigrid-PCG ({})", grid, why);
+  };
 
   const std::string budget = Bytes(options.factor_memory_budget_bytes);
   if (options.kind == SolverKind::kCholmod) {
     cholmod(fmt::format("requested; {}", factor));
   } else if (options.kind == SolverKind::kPfmg) {
     pfmg(fmt::format("requested; hierarchy est. {}", Bytes(e.pfmg_bytes)));
+  } else if (options.kind == SolverKind::kMultigrid) {
+    multigrid(fmt::format("requested; hierarchy est. {}", Bytes(e.multigrid_bytes)));
   } else if (e.cholmod_factor_bytes > options.factor_memory_budget_bytes) {
-    pfmg(fmt::format("{}, > {} budget", factor, budget));
+    multigrid(fmt::format("{}, > {} budget", factor, budget));
   } else if (!three_d) {
     cholmod(fmt::format("2D; {}, within {} budget", factor, budget));
   } else if (options.changed_cells_per_update == 0) {
     cholmod(fmt::format("static geometry: factorised once; {}", factor));
-  } else if (e.pfmg_update_seconds < e.cholmod_update_seconds) {
-    pfmg(fmt::format("est. {} per update vs CHOLMOD refactorisation est. {}",
-                     Seconds(e.pfmg_update_seconds), Seconds(e.cholmod_update_seconds)));
+  } else if (e.multigrid_update_seconds < e.cholmod_update_seconds) {
+    multigrid(fmt::format("est. {} per update vs CHOLMOD refactorisation est. {}",
+                          Seconds(e.multigrid_update_seconds), Seconds(e.cholmod_update_seconds)));
   } else {
-    cholmod(fmt::format("est. {} per refactorisation vs PFMG-PCG est. {}; {}",
-                        Seconds(e.cholmod_update_seconds), Seconds(e.pfmg_update_seconds),
+    cholmod(fmt::format("est. {} per refactorisation vs multigrid-PCG est. {}; {}",
+                        Seconds(e.cholmod_update_seconds), Seconds(e.multigrid_update_seconds),
                         factor));
   }
   return choice;
@@ -191,6 +211,9 @@ std::unique_ptr<LinearSolver> MakeLinearSolver(const SolverChoice& choice,
                                                const SolverStrategyOptions& options) {
   SHOAL_CHECK(choice.kind != SolverKind::kAuto) << "MakeLinearSolver needs a resolved choice";
   if (choice.kind == SolverKind::kPfmg) return std::make_unique<PfmgSolver>(options.pfmg);
+  if (choice.kind == SolverKind::kMultigrid) {
+    return std::make_unique<MultigridSolver>(options.multigrid);
+  }
   // CholmodSolver decides per update between up/downdate and refactorisation from the actual
   // change (its update_policy); use_updown is the expectation the choice was made with.
   return std::make_unique<CholmodSolver>(options.cholmod);

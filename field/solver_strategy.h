@@ -1,18 +1,23 @@
 #pragma once
-/// Which linear solver a field problem gets: direct CHOLMOD or hypre PFMG-PCG, chosen from
-/// the grid size and how much of the grid changes per field update, or forced by the user.
+/// Which linear solver a field problem gets: direct CHOLMOD, shoal's multigrid-PCG, or hypre
+/// PFMG-PCG, chosen from the grid size and how much of the grid changes per field update, or
+/// forced by the user.
 ///
 /// The automatic rule (measured on this machine kind; see docs/solver-tolerance.md and the
 /// field section of docs/performance.md):
 ///   1. 2D: CHOLMOD. Its factor grows like N log N (1024^2: 0.6 GB est.); cells that change per
 ///      update are handled by rank-k up/downdates when the change is small (at most
 ///      CholmodOptions::max_updown_rank rank-1 terms), otherwise by refactorisation. Only a
-///      2D factor above the memory budget goes to PFMG.
-///   2. 3D, estimated CHOLMOD factor above the memory budget: PFMG-PCG.
+///      2D factor above the memory budget goes to multigrid.
+///   2. 3D, estimated CHOLMOD factor above the memory budget: multigrid-PCG.
 ///   3. 3D, static geometry (no changed cells per update): CHOLMOD, factorised once.
 ///   4. 3D, changing geometry: whichever of the two has the smaller estimated time per field
-///      update (CHOLMOD: refactorisation + solves; PFMG: setup + warm-started PCG solves).
-///      With the measured rates PFMG wins from about 20^3 cells up.
+///      update (CHOLMOD: refactorisation + solves; multigrid: rebuild + warm-started PCG
+///      solves, 4 right-hand sides at a time). With the measured rates multigrid wins from
+///      about 8^3 cells up.
+/// The automatic rule never picks PFMG: multigrid-PCG was 3-4x faster on every grid measured
+/// (docs/performance.md). PFMG stays available on request: it is hypre's, and hypre's MPI is
+/// the path to grids larger than one machine.
 /// The factor size and flops come from a geometric nested-dissection model calibrated against
 /// CHOLMOD's own symbolic analysis (METIS in 3D, AMD in 2D) on 14 grids from 128^2 to 128^3
 /// (nnz(L) within -20/+16 %, flops within -27/+30 %); the rates are measured on this machine
@@ -24,6 +29,7 @@
 #include "common/error.h"
 #include "field/cholmod_solver.h"
 #include "field/linear_solver.h"
+#include "field/multigrid_solver.h"
 #include "field/pfmg_solver.h"
 
 namespace shoal::field {
@@ -32,9 +38,10 @@ enum class SolverKind {
   kAuto,     ///< choose by the rule above
   kCholmod,  ///< direct sparse Cholesky (field/cholmod_solver.h)
   kPfmg,     ///< hypre PFMG-preconditioned CG (field/pfmg_solver.h)
+  kMultigrid,  ///< shoal's multigrid-preconditioned CG (field/multigrid_solver.h)
 };
 
-/// "auto", "cholmod", "pfmg".
+/// "auto", "cholmod", "pfmg", "multigrid".
 std::string ToString(SolverKind kind);
 /// Inverse of ToString. Throws InputError prefixed by `where` listing the allowed names.
 SolverKind ParseSolverKind(std::string_view name, const SourceLocation& where = {});
@@ -50,6 +57,7 @@ struct SolverStrategyOptions {
   int rhs_per_update = 4;
   CholmodOptions cholmod;  ///< used when CHOLMOD is chosen (update_policy may be set)
   PfmgOptions pfmg;        ///< used when PFMG is chosen
+  MultigridOptions multigrid;  ///< used when multigrid is chosen
 
   /// Throws InputError naming the field, its value and the allowed range.
   void Validate() const;
@@ -63,16 +71,18 @@ struct SolverEstimates {
   double cholmod_update_seconds = 0;   ///< refactorisation + rhs_per_update solves [s]
   double pfmg_bytes = 0;               ///< matrix + hierarchy + vectors [bytes]
   double pfmg_update_seconds = 0;      ///< setup + rhs_per_update solves [s]
+  double multigrid_bytes = 0;          ///< hierarchy + vectors [bytes]
+  double multigrid_update_seconds = 0;  ///< rebuild + rhs_per_update solves [s]
 };
 
 /// What was chosen and why.
 struct SolverChoice {
-  SolverKind kind = SolverKind::kCholmod;  ///< kCholmod or kPfmg, never kAuto
+  SolverKind kind = SolverKind::kCholmod;  ///< never kAuto
   /// For CHOLMOD: true if small changes go through up/downdates (2D, small change).
   bool use_updown = false;
   SolverEstimates estimates;
-  /// One line for the run summary, e.g. "3D 100x50x30 = 150000 cells: PFMG-PCG (est. 0.31 s
-  /// per update vs CHOLMOD refactorisation est. 4.6 s)".
+  /// One line for the run summary, e.g. "3D 100x50x30 = 150000 cells: multigrid-PCG (est.
+  /// 66 ms per update vs CHOLMOD refactorisation est. 4.6 s)".
   std::string reason;
 };
 

@@ -136,7 +136,7 @@ TEST(SceneLoader, UnknownEnumNameSuggestsTheClosestName) {
   const std::string e = ErrorOf("[field]\nsolver = \"cholmd\"\n");
   EXPECT_THAT(e, HasSubstr("bad.toml:2:10:"));
   EXPECT_THAT(e, HasSubstr("did you mean \"cholmod\"?"));
-  EXPECT_THAT(e, HasSubstr("Allowed: \"auto\", \"cholmod\", \"pfmg\"."));
+  EXPECT_THAT(e, HasSubstr("Allowed: \"auto\", \"cholmod\", \"pfmg\", \"multigrid\"."));
 }
 
 TEST(SceneLoader, CalibrationIsOffByDefaultAndNamesItsChoices) {

@@ -13,10 +13,12 @@ namespace {
 using ::testing::HasSubstr;
 
 TEST(SolverKind, ToStringAndParseRoundTrip) {
-  for (SolverKind k : {SolverKind::kAuto, SolverKind::kCholmod, SolverKind::kPfmg}) {
+  for (SolverKind k :
+       {SolverKind::kAuto, SolverKind::kCholmod, SolverKind::kPfmg, SolverKind::kMultigrid}) {
     EXPECT_EQ(ParseSolverKind(ToString(k)), k);
   }
   EXPECT_EQ(ToString(SolverKind::kPfmg), "pfmg");
+  EXPECT_EQ(ToString(SolverKind::kMultigrid), "multigrid");
 }
 
 TEST(SolverKind, ParseRejectsUnknownNameWithLocationAndAllowedNames) {
@@ -26,7 +28,7 @@ TEST(SolverKind, ParseRejectsUnknownNameWithLocationAndAllowedNames) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("scenes/a.toml:12:10: "));
     EXPECT_THAT(e.what(), HasSubstr("'amg'"));
-    EXPECT_THAT(e.what(), HasSubstr("auto, cholmod, pfmg"));
+    EXPECT_THAT(e.what(), HasSubstr("auto, cholmod, pfmg, multigrid"));
   }
 }
 
@@ -81,18 +83,19 @@ TEST(ChooseSolver, SmallTwoDimensionalChangeUsesUpdowns) {
   EXPECT_FALSE(ChooseSolver(o, 256, 256, 1).use_updown);
 }
 
-TEST(ChooseSolver, LargeThreeDimensionalGridGetsPfmgBecauseOfFactorMemory) {
+TEST(ChooseSolver, LargeThreeDimensionalGridGetsMultigridBecauseOfFactorMemory) {
   // 128^3: CHOLMOD reports nnz(L) = 2.17e9, i.e. > 17 GB of factor.
   const SolverChoice c = ChooseSolver({}, 128, 128, 128);
-  EXPECT_EQ(c.kind, SolverKind::kPfmg);
-  EXPECT_THAT(c.reason, HasSubstr("3D 128x128x128 = 2097152 cells: PFMG-PCG (CHOLMOD factor est."));
+  EXPECT_EQ(c.kind, SolverKind::kMultigrid);
+  EXPECT_THAT(c.reason,
+              HasSubstr("3D 128x128x128 = 2097152 cells: multigrid-PCG (CHOLMOD factor est."));
   EXPECT_THAT(c.reason, HasSubstr("> 1.0 GB budget"));
 }
 
-TEST(ChooseSolver, ChangingTankGeometryGetsPfmgOnTimeEstimate) {
+TEST(ChooseSolver, ChangingTankGeometryGetsMultigridOnTimeEstimate) {
   // 100x50x30 fits in the 1 GB budget (factor ~0.5 GB) but a refactorisation costs seconds.
   const SolverChoice c = ChooseSolver({}, 100, 50, 30);
-  EXPECT_EQ(c.kind, SolverKind::kPfmg);
+  EXPECT_EQ(c.kind, SolverKind::kMultigrid);
   EXPECT_THAT(c.reason, HasSubstr("per update vs CHOLMOD refactorisation"));
   EXPECT_LT(c.estimates.cholmod_factor_bytes, 1e9);
 }
@@ -106,14 +109,16 @@ TEST(ChooseSolver, StaticThreeDimensionalGeometryWithinBudgetGetsCholmod) {
 }
 
 TEST(ChooseSolver, TinyThreeDimensionalGridGetsCholmod) {
-  // 12^3: the factor is tiny and refactorises in about a millisecond.
-  EXPECT_EQ(ChooseSolver({}, 12, 12, 12).kind, SolverKind::kCholmod);
+  // 6^3: the factor is tiny and refactorises in ~50 us, less than a multigrid rebuild + solves.
+  EXPECT_EQ(ChooseSolver({}, 6, 6, 6).kind, SolverKind::kCholmod);
 }
 
 TEST(ChooseSolver, ManualOverrideWinsOverRule) {
   SolverStrategyOptions o;
   o.kind = SolverKind::kPfmg;
   EXPECT_EQ(ChooseSolver(o, 64, 64, 1).kind, SolverKind::kPfmg);
+  o.kind = SolverKind::kMultigrid;
+  EXPECT_EQ(ChooseSolver(o, 64, 64, 1).kind, SolverKind::kMultigrid);
   o.kind = SolverKind::kCholmod;
   const SolverChoice c = ChooseSolver(o, 128, 128, 128);
   EXPECT_EQ(c.kind, SolverKind::kCholmod);
@@ -139,8 +144,11 @@ TEST(MakeSolverFactory, MakesTheChosenSolverKind) {
   FaceSystem sheet;
   sheet.nx = sheet.ny = 64;
   sheet.nz = 1;
-  EXPECT_NE(dynamic_cast<PfmgSolver*>(factory(big3d).get()), nullptr);
+  EXPECT_NE(dynamic_cast<MultigridSolver*>(factory(big3d).get()), nullptr);
   EXPECT_NE(dynamic_cast<CholmodSolver*>(factory(sheet).get()), nullptr);
+  SolverStrategyOptions pfmg;
+  pfmg.kind = SolverKind::kPfmg;
+  EXPECT_NE(dynamic_cast<PfmgSolver*>(MakeSolverFactory(pfmg)(sheet).get()), nullptr);
 }
 
 }  // namespace

@@ -1,0 +1,112 @@
+#pragma once
+/// Geometric multigrid-preconditioned conjugate gradients on the structured field grid
+/// (shoal's own; no external solver).
+///
+/// The hierarchy is cell-centred aggregation: each coarse cell is a 2 x 2 x 2 block of fine
+/// cells (2 x 2 in 2D; odd axes end in a half block), interpolation P is piecewise constant,
+/// restriction is P^T, and the coarse operator is (1 / coarse_scale) P^T A P. P^T A P of a
+/// 7-point (5-point) finite-volume operator is again one: a coarse face conductance is the sum
+/// of the fine face conductances it covers, so insulating faces stay closed on every level,
+/// the coarse operators stay symmetric positive definite, and they cost one array per axis.
+/// Dividing by coarse_scale in (1, 2) is the over-correction that piecewise-constant
+/// aggregation needs (Braess 1995; on a uniform grid the rediscretised operator is P^T A P / 2),
+/// and below 2 keeps the V-cycle a symmetric positive definite preconditioner (each coarse
+/// correction is then contractive in the energy norm). Coarsening stops at
+/// kMultigridCoarsestCells cells, solved by a dense Cholesky factor.
+///
+/// Smoother: red/black Gauss-Seidel, red then black before the coarse correction and black
+/// then red after (a symmetric cycle). Below the finest level the cycle is a W-cycle by
+/// default. Right-hand sides are solved kMultigridLanes at a time in lock step: every kernel
+/// loads a cell's conductances once for all of them and works on them as one SIMD vector,
+/// which is what makes the cycle cheaper than hypre's PFMG here (docs/solver-tolerance.md).
+/// Each column's arithmetic is independent of the others, so its result is bitwise the same
+/// whichever columns it is solved with. Single-threaded.
+///
+/// Inactive cells stay in the grid with no faces and 0 V, as in PfmgSolver: a moving body
+/// only changes conductances.
+
+#include <memory>
+#include <vector>
+
+#include "field/face_system.h"
+#include "field/linear_solver.h"
+
+namespace shoal::field {
+
+/// Automatic PCG tolerance (MultigridOptions::relative_tolerance = 0): every transfer
+/// resistance within 1e-6 relative of a direct solve with a 100x margin, cold and
+/// warm-started after a one-cell move, 2D and 3D (docs/solver-tolerance.md, "Multigrid").
+inline constexpr double kMultigridTolerance = 1e-10;
+/// Coarsening stops when a level has at most this many cells (solved by a dense factor).
+inline constexpr long kMultigridCoarsestCells = 128;
+/// Right-hand sides per lock-step group (the SIMD width of the kernels, in doubles).
+inline constexpr int kMultigridLanes = 4;
+
+/// Settings of MultigridSolver; defaults from the study in docs/solver-tolerance.md.
+struct MultigridOptions {
+  /// Stop when ||b - A x||_2 / ||b||_2 <= relative_tolerance (per right-hand side).
+  /// 0 (the default) = kMultigridTolerance. Range 0 or (0, 1).
+  double relative_tolerance = 0;
+  /// PCG iteration limit per right-hand side; more means NumericalError. Range >= 1.
+  int max_iterations = 200;
+  /// Red/black Gauss-Seidel sweeps before and after each coarse correction. Range 1..10.
+  int smoothing_sweeps = 2;
+  /// Over-correction: coarse operators are (1 / coarse_scale) P^T A P. Range [1, 2).
+  double coarse_scale = 1.8;
+  /// W-cycle below the finest level (each coarse level visited twice per visit of its parent);
+  /// false = V-cycle.
+  bool w_cycle = true;
+
+  /// Throws shoal::InputError naming the field, its value and the allowed range.
+  void Validate() const;
+};
+
+/// Multigrid-PCG implementing LinearSolver. Not copyable; one instance per grid.
+class MultigridSolver final : public LinearSolver {
+ public:
+  /// Throws InputError if `options` are invalid.
+  explicit MultigridSolver(const MultigridOptions& options = {});
+  ~MultigridSolver() override;
+  MultigridSolver(const MultigridSolver&) = delete;
+  MultigridSolver& operator=(const MultigridSolver&) = delete;
+
+  /// Builds the hierarchy. Throws InputError if the system's arrays do not match its
+  /// dimensions or its ground is unusable, NumericalError if the coarsest operator is not
+  /// positive definite (water not connected to the ground).
+  void Setup(const FaceSystem& system) override;
+  /// Rebuilds the hierarchy for the new conductances (O(cells), a few ms at 150k cells; the
+  /// hint is used only for the warm start). Cells may switch between active and inactive.
+  /// A different grid size runs Setup.
+  void Update(const FaceSystem& system, const std::vector<int>& changed_cells) override;
+  /// Solves the columns of `b` (num_cells x n), kMultigridLanes at a time, each warm-started
+  /// from the matching column of `*x` (zeroed if `*x` has the wrong shape). In the first Solve
+  /// after an Update, cells that turned from insulator to water start from the mean of their
+  /// neighbours' guesses. Inactive cells return 0 V. Throws NumericalError (iterations,
+  /// residual, what to change) for the first column, in column order, that does not converge
+  /// within max_iterations or is not finite; the columns that converged are written to `*x`.
+  void Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) override;
+  const SolverStats& stats() const override { return stats_; }
+
+  /// PCG iterations of the last right-hand side solved.
+  int last_iterations() const { return last_iterations_; }
+  const MultigridOptions& options() const { return options_; }
+  /// The PCG tolerance in use (options().relative_tolerance or kMultigridTolerance).
+  double tolerance() const;
+  /// Levels of the hierarchy since the last Setup/Update (1 = the fine grid is the coarsest).
+  int num_levels() const;
+
+  /// Estimated bytes of the hierarchy and the Krylov vectors for a grid of `num_cells` cells.
+  static double EstimateMemoryBytes(long num_cells, bool three_d);
+
+ private:
+  struct Hierarchy;  // levels, coarsest factor and work vectors, defined in the .cc
+
+  MultigridOptions options_;
+  SolverStats stats_;
+  int last_iterations_ = 0;
+  std::unique_ptr<Hierarchy> hierarchy_;
+  std::vector<uint8_t> active_;      // active mask of the last Setup/Update
+  std::vector<int> newly_active_;    // cells that turned active in the last Update
+};
+
+}  // namespace shoal::field
