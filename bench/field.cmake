@@ -5,3 +5,5 @@ shoal_add_bench(field_bench SOURCES field_bench.cc LIBS shoal_field)
 shoal_add_bench(field_tolerance SOURCES field_tolerance.cc LIBS shoal_field)
 # Scratch tuning of PFMG settings (bench/pfmg_tuning_bench.cc).
 shoal_add_bench(pfmg_tuning_bench SOURCES pfmg_tuning_bench.cc LIBS shoal_field)
+# The study behind the MultigridOptions defaults (bench/multigrid_tuning_bench.cc).
+shoal_add_bench(multigrid_tuning_bench SOURCES multigrid_tuning_bench.cc LIBS shoal_field)

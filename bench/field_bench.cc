@@ -1,7 +1,10 @@
 // Field solver benchmarks: assembly, CHOLMOD analysis/factorisation/refactorisation/updown,
-// solves with 1, 4 and 8 right-hand sides, PFMG setup and solves, and the field update that
-// a simulation step does (one obstacle moves by one cell, 4 emitters re-solved in full, or
-// only their transfer resistances R read by sparse forward solves: the *_readings paths).
+// solves with 1, 4 and 8 right-hand sides, PFMG setup and solves, multigrid-PCG
+// (field::MultigridSolver) setup and solves, and the field update that a simulation step does
+// (one obstacle moves by one cell, 4 emitters re-solved in full, or only their transfer
+// resistances R read by sparse forward solves: the *_readings paths). The warm-started
+// iterative paths (pfmg_warm, multigrid_warm) also report R_rel_err_vs_cholmod: R of the last
+// state against a CHOLMOD solve of it (grids with cholmod_ok only).
 //
 //   build-x/bench/field_bench                                 # quick set (small grids)
 //   SHOAL_BENCH_BIG=1 build-x/bench/field_bench               # + 1024^2, 64^3, 128^3
@@ -23,6 +26,7 @@
 #include "field/cholmod_solver.h"
 #include "field/conductivity_map.h"
 #include "field/grid.h"
+#include "field/multigrid_solver.h"
 #include "field/pfmg_solver.h"
 #include "field/shape.h"
 #include "field/solver_strategy.h"
@@ -229,6 +233,38 @@ void BM_PfmgSolve(benchmark::State& state, GridCase g, int n_rhs) {
   state.counters["iterations_per_rhs"] = static_cast<double>(iterations) / std::max(1L, solves);
 }
 
+// ---- Multigrid-PCG (shoal's own): hierarchy build, and cold-started solves --------------------
+void BM_MultigridSetup(benchmark::State& state, GridCase g) {
+  const MovingProblem& p = Problem(g);
+  double heap = 0;
+  for (auto _ : state) {
+    const double before = HeapBytes();
+    field::MultigridSolver solver;
+    solver.Setup(p.at[0]);
+    heap = HeapBytes() - before;  // everything the set-up solver holds
+  }
+  state.counters["bytes_est"] =
+      field::MultigridSolver::EstimateMemoryBytes(p.at[0].num_cells(), g.nz > 1);
+  state.counters["heap_bytes"] = heap;
+}
+
+void BM_MultigridSolve(benchmark::State& state, GridCase g, int n_rhs) {
+  const MovingProblem& p = Problem(g);
+  field::MultigridSolver solver;
+  solver.Setup(p.at[0]);
+  const Eigen::MatrixXd b = p.Currents(n_rhs);
+  Eigen::MatrixXd x;
+  long iterations = 0, solves = 0;
+  for (auto _ : state) {
+    x.setZero(b.rows(), b.cols());  // cold start
+    const long before = solver.stats().iterations;
+    solver.Solve(b, &x);
+    iterations += solver.stats().iterations - before;
+    solves += n_rhs;
+  }
+  state.counters["iterations_per_rhs"] = static_cast<double>(iterations) / std::max(1L, solves);
+}
+
 // ---- The field update of a simulation step: move, update the solver, solve 4 emitters -------
 // *Readings paths compute only R (LinearSolver::SolveBilinear: CHOLMOD's sparse forward
 // solves) with 4 emitter pairs as sources and readings = the 4 emitter pairs (their self-
@@ -240,8 +276,15 @@ enum class UpdatePath {
   kCholmodRefactorReadings,
   kCholmodUpdownReadings,
   kPfmgWarm,
-  kPfmgCold
+  kPfmgCold,
+  kMultigridWarm,
+  kMultigridCold
 };
+
+bool IsIterative(UpdatePath path) {
+  return path == UpdatePath::kPfmgWarm || path == UpdatePath::kPfmgCold ||
+         path == UpdatePath::kMultigridWarm || path == UpdatePath::kMultigridCold;
+}
 
 bool IsReadings(UpdatePath path) {
   return path == UpdatePath::kCholmodRefactorReadings || path == UpdatePath::kCholmodUpdownReadings;
@@ -257,6 +300,8 @@ void BM_FieldUpdate(benchmark::State& state, GridCase g, UpdatePath path) {
     solver = &SharedCholmod(g);
   } else if (path == UpdatePath::kCholmodUpdown || path == UpdatePath::kCholmodUpdownReadings) {
     owned = std::make_unique<field::CholmodSolver>(Cholmod(true));
+  } else if (path == UpdatePath::kMultigridWarm || path == UpdatePath::kMultigridCold) {
+    owned = std::make_unique<field::MultigridSolver>();
   } else {
     owned = std::make_unique<field::PfmgSolver>();
   }
@@ -289,10 +334,24 @@ void BM_FieldUpdate(benchmark::State& state, GridCase g, UpdatePath path) {
       benchmark::DoNotOptimize(R.data());
       continue;
     }
-    if (path == UpdatePath::kPfmgCold) x.setZero();
-    solver->Solve(b, &x);  // PFMG warm: starts from the previous step's field
+    if (path == UpdatePath::kPfmgCold || path == UpdatePath::kMultigridCold) x.setZero();
+    solver->Solve(b, &x);  // warm paths: start from the previous step's field
   }
   const double solve_end = solver->stats().solve_seconds;
+  if ((path == UpdatePath::kPfmgWarm || path == UpdatePath::kMultigridWarm) && g.cholmod_ok) {
+    // Accuracy in R of the warm-started iterative solve: the 8 reading pairs x 4 emitters of
+    // the last state against a CHOLMOD solve of that state (outside the timed loop). The
+    // shared solver may hold either position, so it is refactorised on this one first.
+    field::CholmodSolver& direct = SharedCholmod(g);
+    direct.Update(p.at[side], p.changed);
+    Eigen::MatrixXd x_direct;
+    direct.Solve(b, &x_direct);
+    const std::vector<CellPair> pairs(p.emitters.begin(), p.emitters.begin() + 8);
+    const Eigen::MatrixXd r_iter = TransferFrom(x, pairs);
+    const Eigen::MatrixXd r_direct = TransferFrom(x_direct, pairs);
+    state.counters["R_rel_err_vs_cholmod"] =
+        ((r_iter - r_direct).cwiseAbs().array() / r_direct.cwiseAbs().array()).maxCoeff();
+  }
   if (IsReadings(path)) {
     // Accuracy in R: the readings against the full 4-RHS solve of the last state.
     solver->Solve(b, &x);
@@ -308,7 +367,7 @@ void BM_FieldUpdate(benchmark::State& state, GridCase g, UpdatePath path) {
   state.counters["update_ms_per_step"] = 1e3 * (solver->stats().update_seconds - update0) / steps;
   state.counters["solve_ms_per_step"] = 1e3 * (solve_end - solve0) / steps;
   const int solves = solver->stats().solves - solves0;
-  if (path == UpdatePath::kPfmgWarm || path == UpdatePath::kPfmgCold) {
+  if (IsIterative(path)) {
     state.counters["iterations_per_rhs"] =
         static_cast<double>(solver->stats().iterations - iterations0) / std::max(1, solves);
   }
@@ -367,6 +426,12 @@ void RegisterAll() {
     for (int k : {1, 4, 8}) reg("pfmg_solve/" + n + "/rhs" + std::to_string(k), BM_PfmgSolve, g, k);
     reg("update/" + n + "/pfmg_warm", BM_FieldUpdate, g, UpdatePath::kPfmgWarm);
     reg("update/" + n + "/pfmg_cold", BM_FieldUpdate, g, UpdatePath::kPfmgCold);
+    reg("multigrid_setup/" + n, BM_MultigridSetup, g);
+    for (int k : {1, 4, 8}) {
+      reg("multigrid_solve/" + n + "/rhs" + std::to_string(k), BM_MultigridSolve, g, k);
+    }
+    reg("update/" + n + "/multigrid_warm", BM_FieldUpdate, g, UpdatePath::kMultigridWarm);
+    reg("update/" + n + "/multigrid_cold", BM_FieldUpdate, g, UpdatePath::kMultigridCold);
   }
 }
 

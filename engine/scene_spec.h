@@ -121,7 +121,7 @@ struct FieldSpec {
   /// (0, tank.size.z]. Default: tank.size.z. Ignored in 3D.
   double water_depth = 0.3;
   FieldSolver solver = FieldSolver::kAuto;  ///< auto: CHOLMOD in 2D / small 3D, multigrid above
-  double tolerance = 1e-8;    ///< relative residual of iterative solves, [1e-14, 1e-3]
+  double tolerance = 1e-10;   ///< relative residual of iterative solves, [1e-14, 1e-3]
   /// Homogeneous-tank calibration of the transfer resistances (off by default: an electrode
   /// on a hull sits next to an insulator, which the calibration assumes away).
   FieldCalibration calibration = FieldCalibration::kNone;

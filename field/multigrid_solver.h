@@ -16,9 +16,11 @@
 ///
 /// Smoother: red/black Gauss-Seidel, red then black before the coarse correction and black
 /// then red after (a symmetric cycle). Below the finest level the cycle is a W-cycle by
-/// default. Right-hand sides are solved kMultigridLanes at a time in lock step: every kernel
-/// loads a cell's conductances once for all of them and works on them as one SIMD vector,
-/// which is what makes the cycle cheaper than hypre's PFMG here (docs/solver-tolerance.md).
+/// default. The cycle runs in single precision (it is memory bound; PCG's residuals and
+/// updates stay in double). Right-hand sides are solved kMultigridLanes at a time in lock
+/// step: every kernel loads a cell's conductances once for all of them and works on them as
+/// one SIMD vector, which is what makes the cycle cheaper than hypre's PFMG here
+/// (docs/multigrid.md).
 /// Each column's arithmetic is independent of the others, so its result is bitwise the same
 /// whichever columns it is solved with. Single-threaded.
 ///
@@ -33,9 +35,12 @@
 
 namespace shoal::field {
 
-/// Automatic PCG tolerance (MultigridOptions::relative_tolerance = 0): every transfer
-/// resistance within 1e-6 relative of a direct solve with a 100x margin, cold and
-/// warm-started after a one-cell move, 2D and 3D (docs/solver-tolerance.md, "Multigrid").
+/// Automatic PCG tolerance (MultigridOptions::relative_tolerance = 0), from the tolerance
+/// study (bench/field_tolerance, docs/multigrid.md): the loosest tolerance that keeps every
+/// transfer resistance within 1e-6 relative of a direct solve, cold and warm-started after a
+/// one-cell move, is 1e-9 in 3D and 1e-8 in 2D. One decade below that kept every R within
+/// 1.9e-8 (3D) and 4.4e-9 (2D) of CHOLMOD in the study, and within 1.6e-8 in the solver's
+/// tests: a margin of about 50x on the 1e-6 asked.
 inline constexpr double kMultigridTolerance = 1e-10;
 /// Coarsening stops when a level has at most this many cells (solved by a dense factor).
 inline constexpr long kMultigridCoarsestCells = 128;
@@ -84,6 +89,7 @@ class MultigridSolver final : public LinearSolver {
   /// neighbours' guesses. Inactive cells return 0 V. Throws NumericalError (iterations,
   /// residual, what to change) for the first column, in column order, that does not converge
   /// within max_iterations or is not finite; the columns that converged are written to `*x`.
+  /// Throws NumericalError if the last Setup or Update failed.
   void Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) override;
   const SolverStats& stats() const override { return stats_; }
 
@@ -105,6 +111,7 @@ class MultigridSolver final : public LinearSolver {
   SolverStats stats_;
   int last_iterations_ = 0;
   std::unique_ptr<Hierarchy> hierarchy_;
+  bool ready_ = false;               // the last Setup/Update succeeded
   std::vector<uint8_t> active_;      // active mask of the last Setup/Update
   std::vector<int> newly_active_;    // cells that turned active in the last Update
 };

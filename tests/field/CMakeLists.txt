@@ -9,6 +9,8 @@ set(SHOAL_FIELD_TEST_SOURCES
   cholmod_solver_test.cc
   cholmod_weak_cell_test.cc
   pfmg_solver_test.cc
+  multigrid_solver_test.cc
+  multigrid_robustness_test.cc
   solver_strategy_test.cc
   bar_resistor_test.cc
   reciprocity_test.cc
