@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bench/field_synthetic.h"
@@ -202,55 +203,30 @@ void BM_CholmodSolve(benchmark::State& state, GridCase g, int n_rhs) {
   for (auto _ : state) solver.Solve(b, &x);
 }
 
-void BM_PfmgSetup(benchmark::State& state, GridCase g) {
+// ---- Iterative solvers, PFMG-PCG and multigrid-PCG (shoal's own): hierarchy build, and ------
+// cold-started solves. `Solver` is field::PfmgSolver or field::MultigridSolver (default options).
+template <typename Solver>
+void BM_IterativeSetup(benchmark::State& state, GridCase g) {
   const MovingProblem& p = Problem(g);
-  { field::PfmgSolver warmup; warmup.Setup(p.at[0]); }  // MPI / hypre start-up, once
+  if constexpr (std::is_same_v<Solver, field::PfmgSolver>) {
+    Solver warmup;  // MPI / hypre start-up, once
+    warmup.Setup(p.at[0]);
+  }
   double heap = 0;
   for (auto _ : state) {
     const double before = HeapBytes();
-    field::PfmgSolver solver;
+    Solver solver;
     solver.Setup(p.at[0]);
     heap = HeapBytes() - before;  // everything the set-up solver holds
   }
-  state.counters["bytes_est"] = field::PfmgSolver::EstimateMemoryBytes(p.at[0].num_cells(), g.nz > 1);
+  state.counters["bytes_est"] = Solver::EstimateMemoryBytes(p.at[0].num_cells(), g.nz > 1);
   state.counters["heap_bytes"] = heap;
 }
 
-void BM_PfmgSolve(benchmark::State& state, GridCase g, int n_rhs) {
+template <typename Solver>
+void BM_IterativeSolve(benchmark::State& state, GridCase g, int n_rhs) {
   const MovingProblem& p = Problem(g);
-  field::PfmgSolver solver;
-  solver.Setup(p.at[0]);
-  const Eigen::MatrixXd b = p.Currents(n_rhs);
-  Eigen::MatrixXd x;
-  long iterations = 0, solves = 0;
-  for (auto _ : state) {
-    x.setZero(b.rows(), b.cols());  // cold start
-    const long before = solver.stats().iterations;
-    solver.Solve(b, &x);
-    iterations += solver.stats().iterations - before;
-    solves += n_rhs;
-  }
-  state.counters["iterations_per_rhs"] = static_cast<double>(iterations) / std::max(1L, solves);
-}
-
-// ---- Multigrid-PCG (shoal's own): hierarchy build, and cold-started solves --------------------
-void BM_MultigridSetup(benchmark::State& state, GridCase g) {
-  const MovingProblem& p = Problem(g);
-  double heap = 0;
-  for (auto _ : state) {
-    const double before = HeapBytes();
-    field::MultigridSolver solver;
-    solver.Setup(p.at[0]);
-    heap = HeapBytes() - before;  // everything the set-up solver holds
-  }
-  state.counters["bytes_est"] =
-      field::MultigridSolver::EstimateMemoryBytes(p.at[0].num_cells(), g.nz > 1);
-  state.counters["heap_bytes"] = heap;
-}
-
-void BM_MultigridSolve(benchmark::State& state, GridCase g, int n_rhs) {
-  const MovingProblem& p = Problem(g);
-  field::MultigridSolver solver;
+  Solver solver;
   solver.Setup(p.at[0]);
   const Eigen::MatrixXd b = p.Currents(n_rhs);
   Eigen::MatrixXd x;
@@ -422,13 +398,17 @@ void RegisterAll() {
                    UpdatePath::kCholmodUpdownReadings);
       }
     }
-    reg("pfmg_setup/" + n, BM_PfmgSetup, g);
-    for (int k : {1, 4, 8}) reg("pfmg_solve/" + n + "/rhs" + std::to_string(k), BM_PfmgSolve, g, k);
+    reg("pfmg_setup/" + n, BM_IterativeSetup<field::PfmgSolver>, g);
+    for (int k : {1, 4, 8}) {
+      reg("pfmg_solve/" + n + "/rhs" + std::to_string(k), BM_IterativeSolve<field::PfmgSolver>, g,
+          k);
+    }
     reg("update/" + n + "/pfmg_warm", BM_FieldUpdate, g, UpdatePath::kPfmgWarm);
     reg("update/" + n + "/pfmg_cold", BM_FieldUpdate, g, UpdatePath::kPfmgCold);
-    reg("multigrid_setup/" + n, BM_MultigridSetup, g);
+    reg("multigrid_setup/" + n, BM_IterativeSetup<field::MultigridSolver>, g);
     for (int k : {1, 4, 8}) {
-      reg("multigrid_solve/" + n + "/rhs" + std::to_string(k), BM_MultigridSolve, g, k);
+      reg("multigrid_solve/" + n + "/rhs" + std::to_string(k),
+          BM_IterativeSolve<field::MultigridSolver>, g, k);
     }
     reg("update/" + n + "/multigrid_warm", BM_FieldUpdate, g, UpdatePath::kMultigridWarm);
     reg("update/" + n + "/multigrid_cold", BM_FieldUpdate, g, UpdatePath::kMultigridCold);

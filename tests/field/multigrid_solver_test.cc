@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -14,74 +15,25 @@
 #include <vector>
 
 #include "common/error.h"
-#include "field/cholmod_solver.h"
 #include "tests/field/internal/dense_operator.h"
+#include "tests/field/internal/solver_test_support.h"
 
 namespace shoal::field {
 namespace {
 
 using ::testing::AnyOf;
+using testing::Block;
+using testing::BuildSystem;
+using testing::CellPairs;
+using testing::Condition;
 using testing::DenseOperator;
+using testing::Dipoles;
 using ::testing::HasSubstr;
+using testing::kSigma;
+using testing::MaxRelativeColumnError;
+using testing::UniformWithBlock;
 
 // ---- Grids ----------------------------------------------------------------------------------
-
-/// Box of cells [lo, hi] (inclusive).
-struct Block {
-  int lo[3];
-  int hi[3];
-  bool Contains(int i, int j, int k) const {
-    return i >= lo[0] && i <= hi[0] && j >= lo[1] && j <= hi[1] && k >= lo[2] && k <= hi[2];
-  }
-};
-
-constexpr double kSigma = 0.05;  // [S/m] fresh water
-constexpr double kH = 0.01;      // [m] cubic cells
-
-/// A FaceSystem on an nx x ny x nz grid of cubic cells of size kH. `inactive(i, j, k)` marks
-/// cells inside insulators; `sigma(i, j, k)` [S/m] is the cell conductivity. An open face gets
-/// the harmonic mean of its two half-cell conductances, g = 2 s1 s2 / (s1 + s2) * h; faces
-/// touching an inactive cell and wall faces are 0. Ground: the last cell, g0 = kSigma kH.
-FaceSystem BuildSystem(int nx,
-                       int ny,
-                       int nz,
-                       const std::function<bool(int, int, int)>& inactive,
-                       const std::function<double(int, int, int)>& sigma) {
-  FaceSystem s;
-  s.nx = nx;
-  s.ny = ny;
-  s.nz = nz;
-  s.active.assign(s.num_cells(), 1);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        if (inactive(i, j, k)) s.active[s.CellIndex(i, j, k)] = 0;
-  auto face = [&](int i0, int j0, int k0, int i1, int j1, int k1) {
-    if (inactive(i0, j0, k0) || inactive(i1, j1, k1)) return 0.0;
-    const double s0 = sigma(i0, j0, k0), s1 = sigma(i1, j1, k1);
-    return 2 * s0 * s1 / (s0 + s1) * kH;
-  };
-  s.gx.assign((nx + 1) * ny * nz, 0.0);
-  s.gy.assign(nx * (ny + 1) * nz, 0.0);
-  s.gz.assign(nz > 1 ? nx * ny * (nz + 1) : 0, 0.0);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        if (i > 0) s.gx[s.XFace(i, j, k)] = face(i - 1, j, k, i, j, k);
-        if (j > 0) s.gy[s.YFace(i, j, k)] = face(i, j - 1, k, i, j, k);
-        if (k > 0) s.gz[s.ZFace(i, j, k)] = face(i, j, k - 1, i, j, k);
-      }
-  s.ground_cell = s.CellIndex(nx - 1, ny - 1, nz - 1);
-  s.ground_conductance = kSigma * kH;
-  return s;
-}
-
-/// Uniform water (kSigma) with an insulating block, as in pfmg_solver_test.cc.
-FaceSystem UniformWithBlock(int nx, int ny, int nz, const Block& block) {
-  return BuildSystem(
-      nx, ny, nz, [&](int i, int j, int k) { return block.Contains(i, j, k); },
-      [](int, int, int) { return kSigma; });
-}
 
 /// Cells that were inactive in `before` and are not in `after`, plus the reverse: the cells
 /// whose faces changed when a block moved (the Update hint).
@@ -92,20 +44,10 @@ std::vector<int> ChangedCells(const FaceSystem& before, const FaceSystem& after)
   return changed;
 }
 
-/// Unit current dipoles: +1 A into one cell, -1 A out of another, one per column.
-Eigen::MatrixXd Dipoles(const FaceSystem& s, const std::vector<std::pair<int, int>>& pairs) {
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(s.num_cells(), pairs.size());
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    b(pairs[p].first, p) = 1.0;
-    b(pairs[p].second, p) = -1.0;
-  }
-  return b;
-}
-
 /// `count` dipoles between active cells, spread over the grid by a low-discrepancy sequence
 /// (the two poles of a dipole are at unrelated places, so every column is a different field).
-std::vector<std::pair<int, int>> ScatteredDipoles(const FaceSystem& s, int count, int phase) {
-  std::vector<std::pair<int, int>> pairs;
+CellPairs ScatteredDipoles(const FaceSystem& s, int count, int phase) {
+  CellPairs pairs;
   auto cell = [&](int q) {
     for (;; q += 7) {
       const double u = std::fmod(0.618033988749895 * (q + 1), 1.0);
@@ -127,12 +69,6 @@ std::vector<std::pair<int, int>> ScatteredDipoles(const FaceSystem& s, int count
 
 // ---- Reference and error bounds --------------------------------------------------------------
 
-/// kappa_2(A) from the dense operator's eigenvalues.
-double Condition(const Eigen::MatrixXd& a) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a, Eigen::EigenvaluesOnly);
-  return eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff();
-}
-
 /// max over columns of ||b - A x|| / ||b|| (columns with b = 0: ||A x||, which must be 0).
 double MaxRelativeResidual(const Eigen::MatrixXd& a,
                            const Eigen::MatrixXd& b,
@@ -142,16 +78,6 @@ double MaxRelativeResidual(const Eigen::MatrixXd& a,
     const double r = (b.col(c) - a * x.col(c)).norm();
     const double bn = b.col(c).norm();
     worst = std::max(worst, bn > 0 ? r / bn : r);
-  }
-  return worst;
-}
-
-double MaxRelativeColumnError(const Eigen::MatrixXd& x, const Eigen::MatrixXd& ref) {
-  double worst = 0;
-  for (Eigen::Index c = 0; c < x.cols(); ++c) {
-    const double ref_norm = ref.col(c).norm();  // 0 for a zero right-hand side: absolute error
-    const double e = (x.col(c) - ref.col(c)).norm();
-    worst = std::max(worst, ref_norm > 0 ? e / ref_norm : e);
   }
   return worst;
 }
@@ -225,6 +151,18 @@ FaceSystem OddTank(const Block& block = Block{{4, 3, 2}, {7, 6, 5}}) {
   return UniformWithBlock(13, 10, 9, block);
 }
 
+/// Sets `solver` up on `s`, solves `b` from a cold start and checks the field with
+/// ExpectMatchesDense at kTolerance (what Tight() asks for). Returns the field.
+Eigen::MatrixXd SolveAndExpectMatchesDense(MultigridSolver* solver,
+                                           const FaceSystem& s,
+                                           const Eigen::MatrixXd& b) {
+  solver->Setup(s);
+  Eigen::MatrixXd x;
+  solver->Solve(b, &x);
+  ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
+  return x;
+}
+
 // ---- Accuracy against the dense solve ------------------------------------------------------
 
 TEST(MultigridSolver, MatchesDenseSolveOnOdd3DGridWithInsulatingBlock) {
@@ -234,11 +172,8 @@ TEST(MultigridSolver, MatchesDenseSolveOnOdd3DGridWithInsulatingBlock) {
                                         {s.CellIndex(0, 0, 0), s.CellIndex(12, 9, 8)},
                                         {s.CellIndex(12, 0, 8), s.CellIndex(6, 9, 0)}});
   MultigridSolver solver(Tight());
-  solver.Setup(s);
+  SolveAndExpectMatchesDense(&solver, s, b);
   EXPECT_GE(solver.num_levels(), 2);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
-  ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
   EXPECT_LE(solver.stats().final_relative_residual, kResidualSlack * kTolerance);
   EXPECT_EQ(solver.stats().solves, 4);
   EXPECT_EQ(solver.stats().setups, 1);
@@ -265,11 +200,8 @@ TEST(MultigridSolver, MatchesDenseSolveOnThinAndOddShapes) {
     const FaceSystem s = UniformWithBlock(g.nx, g.ny, g.nz, Block{{3, 0, 1}, {5, g.ny / 2, 1}});
     const Eigen::MatrixXd b = Dipoles(s, ScatteredDipoles(s, 3, 0));
     MultigridSolver solver(Tight());
-    solver.Setup(s);
+    SolveAndExpectMatchesDense(&solver, s, b);
     EXPECT_GE(solver.num_levels(), 2);
-    Eigen::MatrixXd x;
-    solver.Solve(b, &x);
-    ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
   }
 }
 
@@ -279,11 +211,8 @@ TEST(MultigridSolver, Solves2DSheetWithOddSizesLikeDenseSolve) {
                                         {s.CellIndex(0, 18, 0), s.CellIndex(24, 0, 0)},
                                         {s.CellIndex(7, 9, 0), s.CellIndex(14, 9, 0)}});
   MultigridSolver solver(Tight());
-  solver.Setup(s);
+  SolveAndExpectMatchesDense(&solver, s, b);
   EXPECT_GE(solver.num_levels(), 2);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
-  ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
 }
 
 TEST(MultigridSolver, ReturnsExactlyZeroVoltsInInactiveCells) {
@@ -445,11 +374,8 @@ TEST(MultigridSolver, SixAndNineColumnsUsePartialLaneGroupsAndMatchDenseSolve) {
     SCOPED_TRACE(::testing::Message() << cols << " columns");
     const Eigen::MatrixXd b = Dipoles(s, ScatteredDipoles(s, cols, 1));
     MultigridSolver solver(Tight());
-    solver.Setup(s);
-    Eigen::MatrixXd x;
-    solver.Solve(b, &x);
+    SolveAndExpectMatchesDense(&solver, s, b);
     EXPECT_EQ(solver.stats().solves, cols);
-    ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
   }
 }
 
@@ -493,11 +419,9 @@ TEST(MultigridSolver, ZeroColumnAmongNonZeroColumnsGivesZeroColumn) {
   Eigen::MatrixXd b = Dipoles(s, ScatteredDipoles(s, 5, 3));
   b.col(1).setZero();
   MultigridSolver solver(Tight());
-  solver.Setup(s);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
+  // The dense check measures column 1 (b = 0) by ||A x||, which is 0 exactly.
+  const Eigen::MatrixXd x = SolveAndExpectMatchesDense(&solver, s, b);
   EXPECT_EQ(x.col(1).cwiseAbs().maxCoeff(), 0.0);
-  ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);  // column 1: ||A x|| = 0 exactly
   // The same with a warm start of ones in every column.
   Eigen::MatrixXd warm = Eigen::MatrixXd::Ones(s.num_cells(), b.cols());
   solver.Solve(b, &warm);
@@ -742,10 +666,7 @@ TEST(MultigridSolver, CoarseScaleOneConvergesToDenseSolve) {
   MultigridOptions o = Tight();
   o.coarse_scale = 1.0;
   MultigridSolver solver(o);
-  solver.Setup(s);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
-  ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
+  SolveAndExpectMatchesDense(&solver, s, b);
 }
 
 /// A conductor block `contrast` x water (faces inside it contrast x, faces at its surface the
@@ -774,10 +695,7 @@ TEST(MultigridSolver, StronglyVaryingConductivityMatchesDenseSolve) {
   const FaceSystem s = ConductorAndInsulator(1e4);
   const Eigen::MatrixXd b = ConductorDipoles(s);
   MultigridSolver solver(Tight());
-  solver.Setup(s);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
-  ExpectMatchesDense(DenseSolve(s, b), b, x, kTolerance);
+  SolveAndExpectMatchesDense(&solver, s, b);
   EXPECT_LT(solver.last_iterations(), 30);  // uniform water takes ~9: no loss of robustness
 
   // 2D: two conductor regions and an insulator.
@@ -791,10 +709,7 @@ TEST(MultigridSolver, StronglyVaryingConductivityMatchesDenseSolve) {
       Dipoles(sheet, {{sheet.CellIndex(0, 0, 0), sheet.CellIndex(24, 18, 0)},
                       {sheet.CellIndex(3, 4, 0), sheet.CellIndex(20, 15, 0)}});
   MultigridSolver solver2(Tight());
-  solver2.Setup(sheet);
-  Eigen::MatrixXd x2;
-  solver2.Solve(b2, &x2);
-  ExpectMatchesDense(DenseSolve(sheet, b2), b2, x2, kTolerance);
+  SolveAndExpectMatchesDense(&solver2, sheet, b2);
   EXPECT_LT(solver2.last_iterations(), 30);
 }
 
@@ -819,75 +734,36 @@ TEST(MultigridSolver, ConductorAtAHigherAllowedContrastIsSolvedAtDefaultOptions)
 
 // ---- Transfer resistances against CHOLMOD at the default settings --------------------------
 
-/// R(r, e) = readings[r]^T phi_e [ohm] for unit-current emitters.
-Eigen::MatrixXd Transfer(const Eigen::MatrixXd& phi, const std::vector<std::pair<int, int>>& rx) {
-  Eigen::MatrixXd r(rx.size(), phi.cols());
-  for (size_t q = 0; q < rx.size(); ++q) r.row(q) = phi.row(rx[q].first) - phi.row(rx[q].second);
-  return r;
-}
-
-double MaxRelativeEntryError(const Eigen::MatrixXd& r, const Eigen::MatrixXd& ref) {
-  double worst = 0;
-  for (Eigen::Index i = 0; i < r.size(); ++i)
-    worst = std::max(worst, std::abs(r(i) - ref(i)) / std::abs(ref(i)));
-  return worst;
-}
-
-Eigen::MatrixXd CholmodPotentials(const FaceSystem& s, const Eigen::MatrixXd& b) {
-  CholmodSolver direct;
-  direct.Setup(s);
-  Eigen::MatrixXd phi;
-  direct.Solve(b, &phi);
-  return phi;
-}
-
 /// kMultigridTolerance's promise (multigrid_solver.h): every transfer resistance within 1e-6
 /// of a direct solve. Asserted with a 10x margin on that; the tolerance study measured at most
-/// 1.9e-8 (3D tank, warm) and this test's warm 2D sheet gives 1.6e-8.
+/// 1.9e-8 (3D tank, warm) and this test's warm 2D sheet gave 1.6e-8 (before its faces lost 1 ulp).
 constexpr double kTransferTolerance = 1e-7;
 
-/// Cold solve, then the block moves one cell and a warm solve follows; both compared with
-/// CHOLMOD on every emitter x receiver pair at the default options. Electrodes are 6 cells
-/// apart along x, clear of both block positions.
+/// `count` dipoles 6 cells apart along x whose electrodes are active in both `s0` and `s1`.
+CellPairs ClearDipoles(const FaceSystem& s0, const FaceSystem& s1, int count, int phase) {
+  CellPairs out;
+  for (int p = 0; out.size() < static_cast<size_t>(count); ++p) {
+    const double u = std::fmod(0.618033988749895 * (p + 1 + 5 * phase), 1.0);
+    const double v = std::fmod(0.754877666246693 * (p + 1 + 5 * phase), 1.0);
+    const double w = std::fmod(0.569840290998053 * (p + 1 + 5 * phase), 1.0);
+    const int i = static_cast<int>(u * (s0.nx - 7)), j = static_cast<int>(v * s0.ny);
+    const int k = static_cast<int>(w * s0.nz);
+    const int a = s0.CellIndex(i, j, k), b = s0.CellIndex(i + 6, j, k);
+    if (s0.active[a] && s1.active[a] && s0.active[b] && s1.active[b]) out.push_back({a, b});
+  }
+  return out;
+}
+
+/// Cold solve, then the block moves one cell and a warm solve follows (Update with the
+/// changed cells as the hint); both compared with CHOLMOD on every emitter x receiver pair at
+/// the default options. Electrodes are 6 cells apart along x, clear of both block positions.
 void ExpectTransferMatchesCholmod(int nx, int ny, int nz, const Block& before, const Block& after) {
   const FaceSystem s0 = UniformWithBlock(nx, ny, nz, before);
   const FaceSystem s1 = UniformWithBlock(nx, ny, nz, after);
-  auto pairs = [&](int count, int phase) {
-    std::vector<std::pair<int, int>> out;
-    for (int p = 0; out.size() < static_cast<size_t>(count); ++p) {
-      const double u = std::fmod(0.618033988749895 * (p + 1 + 5 * phase), 1.0);
-      const double v = std::fmod(0.754877666246693 * (p + 1 + 5 * phase), 1.0);
-      const double w = std::fmod(0.569840290998053 * (p + 1 + 5 * phase), 1.0);
-      const int i = static_cast<int>(u * (nx - 7)), j = static_cast<int>(v * ny);
-      const int k = static_cast<int>(w * nz);
-      const int a = s0.CellIndex(i, j, k), b = s0.CellIndex(i + 6, j, k);
-      if (s0.active[a] && s1.active[a] && s0.active[b] && s1.active[b]) out.push_back({a, b});
-    }
-    return out;
-  };
-  const auto emitters = pairs(4, 0);
-  const auto receivers = pairs(12, 1);
-  const Eigen::MatrixXd b = Dipoles(s0, emitters);
-
   MultigridSolver solver;  // default options: the automatic tolerance
-  solver.Setup(s0);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
-  EXPECT_LT(
-      MaxRelativeEntryError(Transfer(x, receivers), Transfer(CholmodPotentials(s0, b), receivers)),
-      kTransferTolerance)
-      << "cold";
-  solver.Update(s1, ChangedCells(s0, s1));
-  solver.Solve(b, &x);  // warm start from the field before the move
-  EXPECT_LT(
-      MaxRelativeEntryError(Transfer(x, receivers), Transfer(CholmodPotentials(s1, b), receivers)),
-      kTransferTolerance)
-      << "warm";
-  for (int c = 0; c < s1.num_cells(); ++c) {
-    if (!s1.active[c]) {
-      ASSERT_EQ(x.row(c).cwiseAbs().maxCoeff(), 0.0) << "inactive cell " << c;
-    }
-  }
+  testing::ExpectColdAndWarmTransferMatchCholmod(&solver, s0, s1, ChangedCells(s0, s1),
+                                                 ClearDipoles(s0, s1, 4, 0),
+                                                 ClearDipoles(s0, s1, 12, 1), kTransferTolerance);
 }
 
 TEST(MultigridSolver, TransferResistancesMatchCholmodIn3DColdAndWarm) {

@@ -10,81 +10,21 @@
 #include <vector>
 
 #include "common/error.h"
-#include "field/cholmod_solver.h"
 #include "tests/field/internal/dense_operator.h"
+#include "tests/field/internal/solver_test_support.h"
 
 namespace shoal::field {
 namespace {
 
 using ::testing::HasSubstr;
 
-/// Box of cells [lo, hi] (inclusive) that is insulating.
-struct Block {
-  int lo[3];
-  int hi[3];
-  bool Contains(int i, int j, int k) const {
-    return i >= lo[0] && i <= hi[0] && j >= lo[1] && j <= hi[1] && k >= lo[2] && k <= hi[2];
-  }
-};
-
-/// Hand-assembled FaceSystem: uniform water of conductivity sigma in cubic cells of size h,
-/// so every open face has g = sigma h^2 / h = sigma h; faces touching the block are closed.
-FaceSystem UniformWithBlock(int nx, int ny, int nz, const Block& block) {
-  constexpr double kSigma = 0.05;  // [S/m] fresh water
-  constexpr double kH = 0.01;      // [m]
-  const double g = kSigma * kH;
-  FaceSystem s;
-  s.nx = nx;
-  s.ny = ny;
-  s.nz = nz;
-  s.active.assign(s.num_cells(), 1);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        if (block.Contains(i, j, k)) s.active[s.CellIndex(i, j, k)] = 0;
-  auto open = [&](int i0, int j0, int k0, int i1, int j1, int k1) {
-    return !block.Contains(i0, j0, k0) && !block.Contains(i1, j1, k1);
-  };
-  s.gx.assign((nx + 1) * ny * nz, 0.0);
-  s.gy.assign(nx * (ny + 1) * nz, 0.0);
-  s.gz.assign(nz > 1 ? nx * ny * (nz + 1) : 0, 0.0);
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        if (i > 0 && open(i - 1, j, k, i, j, k)) s.gx[s.XFace(i, j, k)] = g;
-        if (j > 0 && open(i, j - 1, k, i, j, k)) s.gy[s.YFace(i, j, k)] = g;
-        if (k > 0 && open(i, j, k - 1, i, j, k)) s.gz[s.ZFace(i, j, k)] = g;
-      }
-  s.ground_cell = s.CellIndex(nx - 1, ny - 1, nz - 1);
-  s.ground_conductance = g;
-  return s;
-}
-
+using testing::Block;
+using testing::CellPairs;
+using testing::Condition;
 using testing::DenseOperator;
-
-/// Unit current dipoles: +1 A into one cell, -1 A out of another, one per column.
-Eigen::MatrixXd Dipoles(const FaceSystem& s, const std::vector<std::pair<int, int>>& pairs) {
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(s.num_cells(), pairs.size());
-  for (size_t p = 0; p < pairs.size(); ++p) {
-    b(pairs[p].first, p) = 1.0;
-    b(pairs[p].second, p) = -1.0;
-  }
-  return b;
-}
-
-/// The a-posteriori bound ||x - x*||_2 / ||x*||_2 <= kappa_2(A) ||r||_2 / ||b||_2, with
-/// kappa from the dense operator's eigenvalues (the bound the test asserts).
-double Condition(const Eigen::MatrixXd& a) {
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(a, Eigen::EigenvaluesOnly);
-  return eig.eigenvalues().maxCoeff() / eig.eigenvalues().minCoeff();
-}
-
-double MaxRelativeColumnError(const Eigen::MatrixXd& x, const Eigen::MatrixXd& ref) {
-  double worst = 0;
-  for (Eigen::Index c = 0; c < x.cols(); ++c)
-    worst = std::max(worst, (x.col(c) - ref.col(c)).norm() / ref.col(c).norm());
-  return worst;
-}
+using testing::Dipoles;
+using testing::MaxRelativeColumnError;
+using testing::UniformWithBlock;
 
 constexpr double kTolerance = 1e-10;  // PCG relative residual asked for in these tests
 
@@ -250,8 +190,8 @@ TEST(PfmgSolver, NotConvergedThrowsNumericalErrorWithIterationsAndResidual) {
 
 /// Unit dipoles (+1 A at plus, -1 A at minus) 6 cells apart along x, spread over the water of
 /// `s` (skipping rows that cross an inactive cell), `count` of them.
-std::vector<std::pair<int, int>> SpreadDipoles(const FaceSystem& s, int count, int phase) {
-  std::vector<std::pair<int, int>> pairs;
+CellPairs SpreadDipoles(const FaceSystem& s, int count, int phase) {
+  CellPairs pairs;
   for (int p = 0; p < count; ++p) {
     const double u = std::fmod(0.618033988749895 * (p + 1 + 5 * phase), 1.0);
     const double v = std::fmod(0.754877666246693 * (p + 1 + 5 * phase), 1.0);
@@ -268,60 +208,19 @@ std::vector<std::pair<int, int>> SpreadDipoles(const FaceSystem& s, int count, i
   return pairs;
 }
 
-/// R(r, e) = phi_e(plus_r) - phi_e(minus_r) [ohm] per ampere.
-Eigen::MatrixXd Transfer(const Eigen::MatrixXd& phi, const std::vector<std::pair<int, int>>& rx) {
-  Eigen::MatrixXd r(rx.size(), phi.cols());
-  for (size_t q = 0; q < rx.size(); ++q) r.row(q) = phi.row(rx[q].first) - phi.row(rx[q].second);
-  return r;
-}
-
-double MaxRelativeEntryError(const Eigen::MatrixXd& r, const Eigen::MatrixXd& ref) {
-  double worst = 0;
-  for (Eigen::Index i = 0; i < r.size(); ++i)
-    worst = std::max(worst, std::abs(r(i) - ref(i)) / std::abs(ref(i)));
-  return worst;
-}
-
-Eigen::MatrixXd CholmodPotentials(const FaceSystem& s, const Eigen::MatrixXd& b) {
-  CholmodSolver direct;
-  direct.Setup(s);
-  Eigen::MatrixXd phi;
-  direct.Solve(b, &phi);
-  return phi;
-}
-
 constexpr double kTransferTolerance = 1e-6;  // issue #3: every R within 1e-6 of the direct solve
 
-/// Cold solve, then the block moves one cell and a warm solve follows; both compared with
-/// CHOLMOD on every emitter x receiver pair at the default options.
+/// Cold solve, then the block moves one cell and a warm solve follows (Update without a
+/// hint); both compared with CHOLMOD on every emitter x receiver pair at the default options.
 void ExpectTransferMatchesCholmod(int nx, int ny, int nz, const Block& before, const Block& after) {
   const FaceSystem s0 = UniformWithBlock(nx, ny, nz, before);
   const FaceSystem s1 = UniformWithBlock(nx, ny, nz, after);
   FaceSystem both = UniformWithBlock(nx, ny, nz, before);  // electrodes clear of both positions
   for (int c = 0; c < both.num_cells(); ++c) both.active[c] = s0.active[c] && s1.active[c];
-  const auto emitters = SpreadDipoles(both, 4, 0);
-  const auto receivers = SpreadDipoles(both, 12, 1);
-  const Eigen::MatrixXd b = Dipoles(s0, emitters);
-
   PfmgSolver solver;  // default options: the automatic tolerance the study chose
-  solver.Setup(s0);
-  Eigen::MatrixXd x;
-  solver.Solve(b, &x);
-  EXPECT_LT(
-      MaxRelativeEntryError(Transfer(x, receivers), Transfer(CholmodPotentials(s0, b), receivers)),
-      kTransferTolerance)
-      << "cold";
-  solver.Update(s1, {});
-  solver.Solve(b, &x);  // warm start from the field before the move
-  EXPECT_LT(
-      MaxRelativeEntryError(Transfer(x, receivers), Transfer(CholmodPotentials(s1, b), receivers)),
-      kTransferTolerance)
-      << "warm";
-  for (int c = 0; c < s1.num_cells(); ++c) {
-    if (!s1.active[c]) {
-      ASSERT_EQ(x.row(c).cwiseAbs().maxCoeff(), 0.0) << "inactive cell " << c;
-    }
-  }
+  testing::ExpectColdAndWarmTransferMatchCholmod(&solver, s0, s1, /*changed=*/{},
+                                                 SpreadDipoles(both, 4, 0),
+                                                 SpreadDipoles(both, 12, 1), kTransferTolerance);
 }
 
 TEST(PfmgSolver, TransferResistancesMatchCholmodIn3DColdAndWarm) {
