@@ -10,7 +10,8 @@
 //   field_static_tank --exact                  # prints "EXACT <R>"
 //   field_static_tank --solver cholmod 0.0125 0.0075   # one RESULT line per cell size h [m]
 //                                                      # and one AUTO line: the automatic choice
-//   field_static_tank --solver pfmg --tol 1e-6 0.0025  # PFMG-PCG relative tolerance (1e-10)
+//   field_static_tank --solver multigrid --tol 1e-6 0.0025  # iterative relative tolerance
+//                                                           # (default: the solver's own)
 //
 // Every RESULT line: tool, solver, h, cells, R, relative error, and the wall and CPU (all
 // threads) seconds from building the grid to the transfer resistance (grid + rasterised
@@ -30,7 +31,6 @@
 #include "common/error.h"
 #include "field/field_solver.h"
 #include "field/grid.h"
-#include "field/pfmg_solver.h"
 #include "field/solver_strategy.h"
 #include "tests/field/internal/neumann_box_green.h"
 
@@ -67,7 +67,7 @@ double ExactR() {
 
 int Run(int argc, char** argv) {
   std::string solver = "cholmod";
-  double tol = shoal::field::PfmgOptions{}.relative_tolerance;  // PFMG-PCG ||r|| / ||b||
+  double tol = 0;  // iterative solvers' ||r|| / ||b||; 0 = each solver's automatic one
   std::vector<double> hs;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -102,6 +102,7 @@ int Run(int argc, char** argv) {
   options.changed_cells_per_update = 0;   // static geometry: nothing moves
   options.rhs_per_update = 1;             // one emitter pair
   options.pfmg.relative_tolerance = tol;  // validated by MakeSolverFactory (InputError)
+  options.multigrid.relative_tolerance = tol;
   const double exact = ExactR();
   const ElectrodePair emitter = MakePair("E", kEplus, kEminus);
   const ElectrodePair receiver = MakePair("R", kRplus, kRminus);

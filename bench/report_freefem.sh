@@ -36,7 +36,7 @@ hof() { awk -v m="$1" 'BEGIN {printf "%.15g", 0.075 / m}'; }
 passes() { awk -v r="$1" -v e="$exact" -v t="$tol" 'BEGIN {d = r / e - 1; exit !(d <= t && -d <= t)}'; }
 slow() { awk -v w="$1" -v l="$limit" 'BEGIN {exit !(w > l)}'; }
 
-# ---- shoal: PFMG-PCG (the fast one-shot solver), then CHOLMOD (what the automatic strategy
+# ---- shoal: multigrid-PCG (the fast one-shot solver), then CHOLMOD (what the automatic strategy
 # picks for a static geometry while the factor fits its 1 GB budget) at one resolution.
 # Then the passing grid once more at the looser iterative tolerance 1e-6 (both tools).
 auto_reason=""
@@ -50,12 +50,12 @@ shoal_run() {  # shoal_run <solver> <m> <tol> <label>: appends a row, sets r and
 }
 shoal_pass=""
 for m in ${SHOAL_M:-10 20 25 29 30}; do
-  shoal_run pfmg "$m" 1e-10 "PFMG-PCG, tol 1e-10"
+  shoal_run multigrid "$m" 1e-10 "multigrid-PCG, tol 1e-10"
   if passes "$r"; then shoal_pass=$m; break; fi
   if slow "$wall"; then break; fi
 done
 reason_finest=$auto_reason
-[ -z "$shoal_pass" ] || shoal_run pfmg "$shoal_pass" 1e-6 "PFMG-PCG, tol 1e-6"
+[ -z "$shoal_pass" ] || shoal_run multigrid "$shoal_pass" 1e-6 "multigrid-PCG, tol 1e-6"
 shoal_run cholmod "${SHOAL_CHOLMOD_M:-10}" 1e-10 "CHOLMOD"
 
 # ---- FreeFEM: process wall/CPU time minus the start-up of the same script (-startup mode,
@@ -136,7 +136,7 @@ print()
 for tool, method, m, h, unk, r, wall, cpu, detail, stol in rows:
     if detail:
         print(f"- FreeFEM h = {float(h)*1e3:.3g} mm, tol {stol}: {detail}.")
-print(f"- shoal's automatic strategy (static geometry, 1 RHS) at the finest PFMG grid: {auto_reason}.")
+print(f"- shoal's automatic strategy (static geometry, 1 RHS) at the finest multigrid grid: {auto_reason}.")
 print()
 for stol in ("1e-10", "1e-6"):
     s, f = best.get(("shoal", stol)), best.get(("FreeFEM", stol))

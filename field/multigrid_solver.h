@@ -8,15 +8,15 @@
 /// 7-point (5-point) finite-volume operator is again one: a coarse face conductance is the sum
 /// of the fine face conductances it covers, so insulating faces stay closed on every level,
 /// the coarse operators stay symmetric positive definite, and they cost one array per axis.
-/// Dividing by coarse_scale in (1, 2) is the over-correction that piecewise-constant
+/// Dividing by coarse_scale in [1, 2) is the over-correction that piecewise-constant
 /// aggregation needs (Braess 1995; on a uniform grid the rediscretised operator is P^T A P / 2),
-/// and below 2 keeps the V-cycle a symmetric positive definite preconditioner (each coarse
+/// and below 2 keeps the cycle a symmetric positive definite preconditioner (each coarse
 /// correction is then contractive in the energy norm). Coarsening stops at
 /// kMultigridCoarsestCells cells, solved by a dense Cholesky factor.
 ///
 /// Smoother: red/black Gauss-Seidel, red then black before the coarse correction and black
-/// then red after (a symmetric cycle). Below the finest level the cycle is a W-cycle by
-/// default. The cycle runs in single precision (it is memory bound; PCG's residuals and
+/// then red after (a symmetric cycle), all sweeps of a half-cycle fused into one wavefront
+/// pass over memory. Below the finest level the cycle is a W-cycle by default. The cycle runs in single precision (it is memory bound; PCG's residuals and
 /// updates stay in double). Right-hand sides are solved kMultigridLanes at a time in lock
 /// step: every kernel loads a cell's conductances once for all of them and works on them as
 /// one SIMD vector, which is what makes the cycle cheaper than hypre's PFMG here
@@ -44,10 +44,11 @@ namespace shoal::field {
 inline constexpr double kMultigridTolerance = 1e-10;
 /// Coarsening stops when a level has at most this many cells (solved by a dense factor).
 inline constexpr long kMultigridCoarsestCells = 128;
-/// Right-hand sides per lock-step group (the SIMD width of the kernels, in doubles).
+/// Right-hand sides per lock-step group (the SIMD width of the PCG kernels, in doubles).
 inline constexpr int kMultigridLanes = 4;
 
-/// Settings of MultigridSolver; defaults from the study in docs/solver-tolerance.md.
+/// Settings of MultigridSolver; defaults from the study in docs/multigrid.md
+/// (bench/multigrid_tuning_bench).
 struct MultigridOptions {
   /// Stop when ||b - A x||_2 / ||b||_2 <= relative_tolerance (per right-hand side).
   /// 0 (the default) = kMultigridTolerance. Range 0 or (0, 1).
@@ -76,20 +77,23 @@ class MultigridSolver final : public LinearSolver {
   MultigridSolver& operator=(const MultigridSolver&) = delete;
 
   /// Builds the hierarchy. Throws InputError if the system's arrays do not match its
-  /// dimensions or its ground is unusable, NumericalError if the coarsest operator is not
-  /// positive definite (water not connected to the ground).
+  /// dimensions or its ground is unusable; NumericalError if some active cell has no open
+  /// path to the ground cell (water sealed off: A is singular) or the coarsest operator is
+  /// not positive definite.
   void Setup(const FaceSystem& system) override;
-  /// Rebuilds the hierarchy for the new conductances (O(cells), a few ms at 150k cells; the
-  /// hint is used only for the warm start). Cells may switch between active and inactive.
-  /// A different grid size runs Setup.
+  /// Rebuilds the hierarchy in place for the new conductances (O(cells), ~2.5 ms at 150k
+  /// cells; `changed_cells` is only checked to lie in the grid). Cells may switch between
+  /// active and inactive. A different grid size runs Setup. Throws as Setup does.
   void Update(const FaceSystem& system, const std::vector<int>& changed_cells) override;
   /// Solves the columns of `b` (num_cells x n), kMultigridLanes at a time, each warm-started
   /// from the matching column of `*x` (zeroed if `*x` has the wrong shape). In the first Solve
   /// after an Update, cells that turned from insulator to water start from the mean of their
   /// neighbours' guesses. Inactive cells return 0 V. Throws NumericalError (iterations,
   /// residual, what to change) for the first column, in column order, that does not converge
-  /// within max_iterations or is not finite; the columns that converged are written to `*x`.
-  /// Throws NumericalError if the last Setup or Update failed.
+  /// within max_iterations, breaks down or is not finite; the columns that converged are
+  /// written to `*x`. A column converges when its true residual is within 10x the tolerance
+  /// or at double precision's rounding floor (very high conductor contrast). A zero column
+  /// gives 0 V. Throws NumericalError if the last Setup or Update failed.
   void Solve(const Eigen::MatrixXd& b, Eigen::MatrixXd* x) override;
   const SolverStats& stats() const override { return stats_; }
 
