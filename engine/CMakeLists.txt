@@ -9,9 +9,19 @@ set(SHOAL_ENGINE_SOURCES
   scene_bodies.cc
   coupling.cc
   self_calibration.cc
+  device_params.cc
+  model.cc
+  device_runtime.cc
+  field_coupling.cc
+  event_timeline.cc
+  recorder.cc
+  step.cc
   simulation.cc
+  run_options.cc
+  run_result.cc
   run_output.cc
   run_summary.cc
+  saved_snapshot.cc
 )
 add_library(shoal_engine ${SHOAL_ENGINE_SOURCES})
 target_include_directories(shoal_engine PUBLIC ${PROJECT_SOURCE_DIR})
@@ -29,6 +39,7 @@ add_library(shoal_scene
   scene_loader.cc
   scene_writer.cc
   scene_validation.cc
+  scene_overrides.cc
   internal/toml_reader.cc
   internal/convex_geometry.cc
 )

@@ -263,6 +263,40 @@ void BodyWorld::SetHydro(int id, const BodyHydroModel& hydro) {
   impl_->bodies[id].model.hydro = hydro;
 }
 
+void BodyWorld::CommandVelocity(int id, const Eigen::Vector3d& v_W, const Eigen::Vector3d& w_W) {
+  SHOAL_CHECK(Contains(id)) << "no body " << id;
+  Impl::Entry& e = impl_->bodies[id];
+  BodyModel& m = e.model;
+  if (m.motion == MotionKind::kStatic) {
+    throw InputError("body '" + m.name + "' is static and cannot be given a velocity");
+  }
+  if (m.motion == MotionKind::kKinematic) {
+    PathModel path;
+    path.kind = PathKind::kConstantVelocity;
+    path.velocity_W = v_W;
+    path.angular_velocity_W = w_W;
+    path.start_time = impl_->time;
+    path.orient_along_path = m.path.orient_along_path;
+    m.start = Impl::StateOf(e).pose;
+    m.path = path;
+    return;
+  }
+  for (ActuationModel& a : m.actuations) {
+    if (a.kind == ActuationModel::Kind::kVelocitySetpoint) {
+      a.velocity_W = v_W;
+      a.start_time = std::min(a.start_time, impl_->time);
+      a.end_time = 1e300;
+      return;
+    }
+  }
+  ActuationModel a;
+  a.kind = ActuationModel::Kind::kVelocitySetpoint;
+  a.start_time = impl_->time;
+  a.velocity_W = v_W;
+  a.gain = 5.0 * m.mass;
+  m.actuations.push_back(a);
+}
+
 bool BodyWorld::Contains(int id) const {
   return id >= 0 && id < static_cast<int>(impl_->bodies.size()) && impl_->bodies[id].alive;
 }

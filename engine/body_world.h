@@ -93,6 +93,13 @@ class BodyWorld {
   void RemoveBody(int id);
   /// Replaces the hydrodynamic coefficients of body `id` (a `set` event on buoyancy or drag).
   void SetHydro(int id, const BodyHydroModel& hydro);
+  /// Commands body `id` to move at `v_W` [m/s] (and `w_W` [rad/s]) from now on, world frame
+  /// (a controller between steps): a kinematic body leaves its script and moves at constant
+  /// velocity from its current pose (yaw along the velocity if its path did); a dynamic body's
+  /// velocity set-point becomes `v_W` (a set-point controller of rate 5 1/s is added when it
+  /// had none; `w_W` is ignored: its rotation stays under the hydrodynamics). A static body
+  /// cannot move: InputError.
+  void CommandVelocity(int id, const Eigen::Vector3d& v_W, const Eigen::Vector3d& w_W);
   /// True while `id` is in the world.
   bool Contains(int id) const;
 

@@ -27,9 +27,13 @@ struct FieldSnapshot {
   std::string reason;                          ///< "start", "end" or "field_map"
   const field::Grid* grid = nullptr;
   const field::ConductivityMap* map = nullptr;
-  /// Fields of the superposed drive at `time`: every emitter with the current it carries then
-  /// (each with 1 A when all emitters are silent, so the map shows the geometry's field).
+  /// Fields of the superposed drive at `time`: every emitter with the current it carries then.
+  /// When all emitters are silent at `time`, each carries the current of its full-scale drive
+  /// instead (dac_voltage / self-resistance; current mode: amplitude / self-resistance) and
+  /// `full_scale_drive` is set, so that the map shows the geometry's field at the strength the
+  /// hardware can give.
   const field::CellFields* fields = nullptr;
+  bool full_scale_drive = false;
   /// Fields of single emitters at 1 A, by device name (only for FieldMapSpec::device requests).
   std::vector<std::pair<std::string, const field::CellFields*>> unit_fields;
   const std::vector<field::Shape>* shapes = nullptr;  ///< bodies at `time`

@@ -2,6 +2,8 @@
 /// What a run produced: per-device recordings, the trace rows, field and timing statistics, and
 /// how the run ended. Plain data; engine/run_output.h writes it to disk.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +30,33 @@ struct TraceRow {
   double received = 0.0;
   double impedance = 0.0;
   bool current_mode = false;  ///< x is blank and impedance is set in the CSV
+  bool emits = true;          ///< false: the device does not emit (emitted is blank)
+};
+
+/// One row of couplings.csv: at a field solve, the coupling from an emitting device to a
+/// receiving device. R = (phi(R+) - phi(R-)) / I with I entering the emitter's E+; for
+/// emitter == receiver, R is the emitting pair's self-resistance V(E+) - V(E-) per ampere
+/// (contact resistance included).
+struct CouplingRow {
+  double time = 0.0;     ///< [s] solve time
+  int emitter = 0;       ///< device index
+  int receiver = 0;      ///< device index
+  double transfer_resistance = 0.0;  ///< [Ohm]
+  /// The gain the receiver uses for this emitter's map value (engine/coupling.h: the chain's
+  /// small-signal g_ij; per-dipole: g^j for other emitters). NaN where no gain applies
+  /// (current-mode ports, a device without receiver).
+  double gain = 0.0;
+  /// coupling = "per-dipole": the emitter's g^j (NaN otherwise).
+  double dipole_gain = 0.0;
+};
+
+/// One row of bodies.csv: a body's pose and velocity, world frame, after a physics step.
+struct BodyRow {
+  double time = 0.0;  ///< [s]
+  int body = 0;       ///< scene body index
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();                 ///< [m]
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();      ///< body -> world
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();                 ///< [m/s]
 };
 
 /// Recordings and calibration results of one device.
@@ -78,7 +107,11 @@ struct RunResult {
   long physics_substeps = 0;
   int max_contacts = 0;
   std::vector<DeviceRecord> devices;
+  /// Rows, kept in memory only when the recorder was asked to (engine/recorder.h); a run
+  /// folder streams them to its CSV files instead.
   std::vector<TraceRow> traces;
+  std::vector<CouplingRow> couplings;
+  std::vector<BodyRow> bodies;
   FieldRunStats field;
   StageTimes times;
 };

@@ -699,6 +699,9 @@ void ReadOutput(TomlTable& top, SceneSpec& scene) {
   o.traces = t->Bool("traces", o.traces);
   o.trace_every = static_cast<int>(t->Integer("trace_every", o.trace_every, 1, 1000000000));
   o.summary = t->Bool("summary", o.summary);
+  o.couplings = t->Bool("couplings", o.couplings);
+  o.bodies = t->Bool("bodies", o.bodies);
+  o.fields = t->Bool("fields", o.fields);
   const double duration = scene.simulation.duration;
 
   const auto maps = t->TableArray("field_map");
@@ -831,6 +834,7 @@ SceneSpec ParseScene(std::string_view text,
     where.column = static_cast<int>(e.source().begin.column);
     throw InputError(where, "TOML syntax error: " + std::string(e.description()));
   }
+  for (const SceneOverride& o : options.overrides) ApplyOverride(doc, o);
   auto file = std::make_shared<const std::string>(source_name);
 
   SceneSpec spec;

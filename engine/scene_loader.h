@@ -9,7 +9,9 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "engine/scene_overrides.h"
 #include "engine/scene_spec.h"
 
 namespace shoal::engine {
@@ -18,6 +20,8 @@ namespace shoal::engine {
 struct SceneLoadOptions {
   /// Run ValidateSceneGeometry after parsing (overlaps, electrodes in water, ...).
   bool validate_geometry = true;
+  /// Keys changed before the scene is read (`--set`, engine/scene_overrides.h), in order.
+  std::vector<SceneOverride> overrides;
 };
 
 /// Reads and validates the scene file at `path`. Throws InputError (unreadable file, syntax

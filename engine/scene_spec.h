@@ -531,8 +531,13 @@ struct PlotSpec {
 /// `[output]`.
 struct OutputSpec {
   bool traces = true;       ///< traces.csv: one row per device tick
-  int trace_every = 1;      ///< keep every N-th tick, [1, 1e9]
+  /// Keep every N-th tick in traces.csv and every N-th physics step in bodies.csv, [1, 1e9].
+  int trace_every = 1;
   bool summary = true;      ///< summary.json
+  bool couplings = true;    ///< couplings.csv: R and g per field solve and device pair
+  bool bodies = true;       ///< bodies.csv: body poses and velocities per physics step
+  /// fields/*.vti + fields.pvd: the field of every map time (start, field_map times, end)
+  bool fields = true;
   std::vector<FieldMapSpec> field_maps;
   std::vector<PlotSpec> plots;
   KeyLocations loc;

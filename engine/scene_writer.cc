@@ -220,7 +220,8 @@ void WriteOutput(std::ostream& o, const SceneSpec& scene) {
   const OutputSpec& out = scene.output;
   o << "\n[output]\n";
   o << "traces = " << Bool(out.traces) << "\ntrace_every = " << out.trace_every
-    << "\nsummary = " << Bool(out.summary) << "\n";
+    << "\nsummary = " << Bool(out.summary) << "\ncouplings = " << Bool(out.couplings)
+    << "\nbodies = " << Bool(out.bodies) << "\nfields = " << Bool(out.fields) << "\n";
   for (const FieldMapSpec& f : out.field_maps) {
     o << "\n[[output.field_map]]\n";
     o << "times = " << List(f.times, NumRef) << "\n";

@@ -12,6 +12,7 @@ set(SHOAL_FIELD_SOURCES
   solver_strategy.cc
   field_solver.cc
   vti_writer.cc
+  vti_reader.cc
   box_green.cc
   lattice_box_green.cc
   tank_calibration.cc

@@ -1,10 +1,12 @@
 #pragma once
-/// Cell-centred fields as VTK XML image data (.vti, ASCII), readable by ParaView, written
-/// atomically (temp file + rename).
+/// Cell-centred fields as VTK XML image data (.vti), readable by ParaView and VTK's
+/// vtkXMLImageDataReader, written atomically (temp file + rename).
 ///
-/// The image has (nx + 1) x (ny + 1) x (nz + 1) points with spacing h (z spacing = sheet
-/// depth in 2D) and origin at the tank's low corner; every array is CellData in the grid's
-/// cell order (x fastest), which is also VTK's order.
+/// The image has (nx + 1) x (ny + 1) x (nz + 1) points with spacing h (z spacing = the sheet
+/// depth in 2D, one layer of cells) and origin at the tank's low corner; every array is
+/// CellData in the grid's cell order (x fastest), which is also VTK's order. The values are
+/// stored exactly: Float64, little endian, raw binary in one appended block (each array a
+/// UInt64 byte count then its values), so a reader gets back the solver's own doubles.
 
 #include <filesystem>
 #include <string>
@@ -29,10 +31,19 @@ void WriteVti(const std::filesystem::path& path,
               const Grid& grid,
               const std::vector<VtiCellArray>& arrays);
 
-/// Writes phi [V], E [V/m], J [A/m^2], sigma [S/m] and cell_state of a solve.
+/// The arrays of one solve, named as the scene format names the quantities:
+///   potential [V], field = -grad phi [V/m] (3 components), current_density [A/m^2] (3),
+///   conductivity [S/m] (the cell's sigma; 0 in insulators), active (1 = an unknown of the
+///   system, 0 = dropped: insulator or sealed pocket).
+std::vector<VtiCellArray> FieldArrays(const Grid& grid,
+                                      const CellFields& fields,
+                                      const ConductivityMap& map);
+
+/// Writes FieldArrays plus `extra` arrays.
 void WriteFieldsVti(const std::filesystem::path& path,
                     const Grid& grid,
                     const CellFields& fields,
-                    const ConductivityMap& map);
+                    const ConductivityMap& map,
+                    const std::vector<VtiCellArray>& extra = {});
 
 }  // namespace shoal::field

@@ -1,9 +1,11 @@
-// `shoal render SCENE --at T -o map.png`: simulates the scene up to time T and draws one
-// picture of the field then: a field map of a slice (--slice axis=coordinate, world frame; 2D
-// scenes: the sheet) or, with --view3d, the 3D view of the tank with that slice placed in it.
-// Difference quantities (dphi, dE, dJ) simulate the scene twice, with and without its
-// obstacles, and show "with minus without". All options are checked before the simulation;
-// bad input throws InputError naming the option (exit 2).
+// `shoal render OUT --at T -o map.png`: draws one picture of the field that the finished run in
+// folder OUT saved at time T (OUT/fields/*.vti, engine/run_output.h), without simulating.
+// `shoal render SCENE --at T -o map.png`: simulates the scene up to time T first.
+// The picture: a field map of a slice (--slice axis=coordinate, world frame; 2D scenes: the
+// sheet) or, with --view3d, the 3D view of the tank with that slice placed in it. Difference
+// quantities (dphi, dE, dJ) need a scene: it is simulated twice, with and without its
+// obstacles, and the map shows "with minus without". All options are checked before anything
+// is simulated or read; bad input throws InputError naming the option (exit 2).
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,14 +21,18 @@
 #include "common/error.h"
 #include "engine/run_observer.h"
 #include "engine/run_options.h"
+#include "common/number_format.h"
+#include "engine/saved_snapshot.h"
 #include "engine/scene_loader.h"
 #include "engine/simulation.h"
+#include "field/vti_reader.h"
 #include "render/field_map.h"
 #include "render/png_io.h"
 #include "render/renderer.h"
 #include "render/scene_view.h"
 #include "tools/command_registry.h"
 #include "tools/render_bridge.h"
+#include "tools/scene_args.h"
 
 namespace shoal::tools {
 namespace {
@@ -36,6 +42,7 @@ constexpr double kMaxTime = 3600.0;
 
 struct RenderArgs {
   std::string scene;
+  std::vector<std::string> sets;
   double at = 0.0;
   std::string slice;
   std::string quantity = "potential";
@@ -55,6 +62,7 @@ render::Quantity ParseQuantityOption(const std::string& name) {
   };
   static constexpr Alias kAliases[] = {
       {"potential", "phi"}, {"field", "E"}, {"current", "J"},
+      {"field_magnitude", "E"}, {"current_density", "J"},
       {"potential-diff", "dphi"}, {"field-diff", "dE"}, {"current-diff", "dJ"},
   };
   std::string_view n = name;
@@ -65,7 +73,8 @@ render::Quantity ParseQuantityOption(const std::string& name) {
     return render::ParseQuantity(n);
   } catch (const InputError&) {
     throw InputError(fmt::format(
-        "--quantity = '{}'; must be one of potential|phi, field|E, current|J, "
+        "--quantity = '{}'; must be one of potential|phi, field|field_magnitude|E, "
+        "current|current_density|J, "
         "potential-diff|dphi, field-diff|dE, current-diff|dJ",
         name));
   }
@@ -199,6 +208,92 @@ engine::SceneSpec WithoutObstacles(const engine::SceneSpec& scene) {
   return s;
 }
 
+// A finished run's folder (it holds the resolved scene and the saved fields)?
+bool IsRunFolder(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_directory(path, ec) &&
+         std::filesystem::exists(std::filesystem::path(path) / "scene.resolved.toml", ec);
+}
+
+// The field the run in `dir` saved at `t`, as a frame showing `q`.
+SnapshotFrame SavedFrame(const std::string& dir, const engine::SceneSpec& scene, double t,
+                         render::Quantity q) {
+  namespace fs = std::filesystem;
+  const fs::path fields = fs::path(dir) / "fields";
+  std::vector<fs::path> paths;
+  std::error_code ec;
+  if (fs::is_directory(fields, ec)) {
+    for (const auto& e : fs::directory_iterator(fields)) {
+      if (e.path().extension() == ".json") paths.push_back(e.path());
+    }
+  }
+  std::vector<engine::SavedSnapshot> saved;
+  for (const fs::path& p : paths) saved.push_back(engine::ReadSavedSnapshot(p));
+  std::vector<size_t> order(saved.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](size_t x, size_t y) { return saved[x].time < saved[y].time; });
+  {
+    std::vector<engine::SavedSnapshot> s2;
+    std::vector<fs::path> p2;
+    for (size_t k : order) {
+      s2.push_back(saved[k]);
+      p2.push_back(paths[k]);
+    }
+    saved.swap(s2);
+    paths.swap(p2);
+  }
+  std::string times;
+  int best = -1;
+  for (size_t k = 0; k < saved.size(); ++k) {
+    times += (times.empty() ? "" : ", ") + FormatShortest(saved[k].time);
+    if (std::abs(saved[k].time - t) <= 1e-9 * std::max(1.0, t)) best = static_cast<int>(k);
+  }
+  if (best < 0) {
+    throw InputError(fmt::format("--at = {} s: the run in {} saved no field then; saved times: "
+                                 "{} (set [[output.field_map]] times, and output.fields = true, "
+                                 "in the scene to save others)",
+                                 FormatShortest(t), dir, times.empty() ? "none" : times));
+  }
+  fs::path vti = paths[best];
+  vti.replace_extension(".vti");
+  const field::VtiImage img = field::ReadVti(vti);
+  field::Grid grid;
+  grid.nx = img.nx;
+  grid.ny = img.ny;
+  grid.nz = img.nz;
+  grid.h = img.spacing.x();
+  grid.origin_W = img.origin;
+  if (scene.field.dimension == 2) grid.sheet_depth = img.spacing.z();
+  const size_t n = static_cast<size_t>(grid.num_cells());
+  auto array = [&](const char* name, int components) -> const std::vector<double>& {
+    const field::VtiCellArray* a = img.Find(name);
+    if (!a || a->components != components || a->values.size() != n * components) {
+      throw InputError(fmt::format("{}: no {}-component array '{}'", vti.string(), components, name));
+    }
+    return a->values;
+  };
+  field::CellFields f;
+  f.phi = Eigen::Map<const Eigen::VectorXd>(array("potential", 1).data(), n);
+  f.E = Eigen::Map<const Eigen::Matrix3Xd>(array("field", 3).data(), 3, n);
+  f.J = Eigen::Map<const Eigen::Matrix3Xd>(array("current_density", 3).data(), 3, n);
+  field::ConductivityMap map;
+  map.cell_sigma = array("conductivity", 1);
+  map.system.active.resize(n);
+  const std::vector<double>& active = array("active", 1);
+  for (size_t c = 0; c < n; ++c) map.system.active[c] = active[c] != 0;
+  engine::FieldSnapshot s;
+  s.time = saved[best].time;
+  s.reason = saved[best].reason;
+  s.grid = &grid;
+  s.map = &map;
+  s.fields = &f;
+  s.full_scale_drive = saved[best].full_scale_drive;
+  s.shapes = &saved[best].shapes;
+  s.electrodes = saved[best].electrodes;
+  return CaptureFrame(scene, s, q);
+}
+
 int RenderCommand(const RenderArgs& a) {
   const render::Quantity quantity = ParseQuantityOption(a.quantity);
   std::optional<render::ScaleKind> scale;
@@ -213,9 +308,20 @@ int RenderCommand(const RenderArgs& a) {
     throw InputError(fmt::format("--at = {}; must be in [0, {:g}] s", a.at, kMaxTime));
   }
   CheckOutputPath(a.output);
-  const engine::SceneSpec scene = engine::LoadScene(a.scene);
+  const bool from_run = IsRunFolder(a.scene);
+  if (from_run && !a.sets.empty()) {
+    throw InputError("--set: " + a.scene + " is a finished run; --set applies to scene files");
+  }
+  if (from_run && IsDifference(quantity)) {
+    throw InputError(fmt::format("--quantity {}: a difference map simulates the scene with and "
+                                 "without its obstacles; give the scene file, not the run "
+                                 "folder {}", a.quantity, a.scene));
+  }
+  const engine::SceneSpec scene =
+      from_run ? engine::LoadScene((std::filesystem::path(a.scene) / "scene.resolved.toml").string())
+               : LoadSceneWithSets(a.scene, a.sets);
   const SlicePlane plane = ParseSliceOption(a.slice, scene);
-  if (a.at > 0 && a.at < scene.simulation.dt) {
+  if (!from_run && a.at > 0 && a.at < scene.simulation.dt) {
     throw InputError(fmt::format("--at = {:g} s; must be 0 or at least one step ({:g} s)", a.at,
                                  scene.simulation.dt));
   }
@@ -232,7 +338,8 @@ int RenderCommand(const RenderArgs& a) {
                                  a.width, a.height));
   }
 
-  SnapshotFrame frame = SimulateTo(scene, a.at, quantity);
+  SnapshotFrame frame =
+      from_run ? SavedFrame(a.scene, scene, a.at, quantity) : SimulateTo(scene, a.at, quantity);
   FrameSlice slice = SliceFrame(frame, plane.axis, plane.coordinate);
   if (IsDifference(quantity)) {
     const SnapshotFrame ref = SimulateTo(WithoutObstacles(scene), a.at, quantity);
@@ -274,10 +381,15 @@ int RenderCommand(const RenderArgs& a) {
 }
 
 CommandRegistrar reg(
-    "render", "Simulate a scene up to a time and draw one field map (or 3D view) as PNG",
+    "render", "Draw one field map (or 3D view) as PNG from a finished run's saved fields, or "
+              "from a scene simulated up to a time",
     [](CLI::App& sub) -> CommandRun {
       auto a = std::make_shared<RenderArgs>();
-      sub.add_option("scene", a->scene, "Scene file (TOML)")->required();
+      sub.add_option("source", a->scene,
+                     "A finished run's output folder (draws its saved fields), or a scene file "
+                     "(TOML; simulated up to --at)")
+          ->required();
+      sub.add_option("--set", a->sets, kSetHelp);
       sub.add_option("--at", a->at, "Simulation time T [s] of the picture (0: the start)")
           ->required();
       sub.add_option("--slice", a->slice,

@@ -11,13 +11,6 @@
 #include "common/version.h"
 #include "tools/command_registry.h"
 
-namespace shoal::tools {
-std::vector<CommandEntry>& Commands() {
-  static std::vector<CommandEntry> commands;
-  return commands;
-}
-}  // namespace shoal::tools
-
 int main(int argc, char** argv) {
   using namespace shoal::tools;
   CLI::App app{

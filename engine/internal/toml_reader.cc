@@ -94,9 +94,12 @@ TomlTable::TomlTable(const toml::table& table,
 
 SourceLocation TomlTable::At(const toml::source_region& region) const {
   SourceLocation where;
-  where.file = *file_;
+  // A value set by `--set` carries that option as its source (engine/scene_overrides.h).
+  where.file = region.path && !region.path->empty() && *region.path != *file_ ? *region.path
+                                                                             : *file_;
   where.line = static_cast<int>(region.begin.line);
   where.column = static_cast<int>(region.begin.column);
+  if (where.file.rfind("--set ", 0) == 0) where.line = where.column = 0;  // the option itself
   return where;
 }
 

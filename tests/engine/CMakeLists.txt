@@ -10,6 +10,7 @@ shoal_add_test(shoal_engine_tests
     coupling_test.cc
     self_calibration_test.cc
     simulation_test.cc
+    stepping_test.cc
   LIBS shoal_engine OpenMP::OpenMP_CXX)
 
 # Scene files: loader, writer, validation, shipped scenes (no Bullet world needed).

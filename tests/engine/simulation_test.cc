@@ -166,16 +166,28 @@ std::string ReadFile(const std::filesystem::path& p) {
   return s.str();
 }
 
+// Runs `scene` into `dir` as `shoal run` does: rows streamed, data committed, then the summary.
+RunResult RunIntoFolder(const SceneSpec& scene, const std::filesystem::path& dir,
+                        const RunOptions& options = {}) {
+  RunFolder folder(dir, scene);
+  SimulationOptions so;
+  so.keep_rows = false;
+  Simulation sim(scene, options, so);
+  sim.AddSink(&folder);
+  sim.Run(nullptr);
+  RunResult r = sim.result();
+  folder.CommitData();
+  folder.WriteSummary(options, r, {});
+  if (r.status == RunStatus::kComplete) folder.MarkComplete();
+  return r;
+}
+
 TEST(Simulation, FailedRunLeavesFolderMarkedIncomplete) {
   const SceneSpec scene =
       ParseScene(TwoDeviceScene("", "k2 = 4.5, k1 = 0.0, divergence_limit = 1.0"), "test.toml");
   const auto dir = std::filesystem::temp_directory_path() / "shoal_engine_test_failed";
   std::filesystem::remove_all(dir);
-  BeginRunOutput(dir, scene);
-  Simulation sim(scene, {});
-  sim.Run(nullptr);
-  RunResult r = sim.result();
-  FinishRunOutput(dir, scene, {}, &r);
+  RunIntoFolder(scene, dir);
   EXPECT_TRUE(std::filesystem::exists(dir / kIncompleteMarker));
   const std::string summary = ReadFile(dir / "summary.json");
   EXPECT_THAT(summary, testing::HasSubstr("\"status\": \"incomplete\""));
@@ -187,16 +199,12 @@ TEST(Simulation, InterruptedRunStopsAndIsMarkedIncomplete) {
   const SceneSpec scene = ParseScene(TwoDeviceScene(""), "test.toml");
   const auto dir = std::filesystem::temp_directory_path() / "shoal_engine_test_interrupted";
   std::filesystem::remove_all(dir);
-  BeginRunOutput(dir, scene);
   std::atomic<bool> stop{true};  // as if SIGINT arrived before the first step
   RunOptions o;
   o.stop_requested = &stop;
-  Simulation sim(scene, o);
-  sim.Run(nullptr);
-  RunResult r = sim.result();
+  const RunResult r = RunIntoFolder(scene, dir, o);
   EXPECT_EQ(r.status, RunStatus::kInterrupted);
   EXPECT_LT(r.sim_time, scene.simulation.duration);
-  FinishRunOutput(dir, scene, o, &r);
   EXPECT_TRUE(std::filesystem::exists(dir / kIncompleteMarker));
   EXPECT_THAT(ReadFile(dir / "summary.json"), testing::HasSubstr("\"end\": \"interrupted\""));
 }
@@ -205,12 +213,7 @@ TEST(Simulation, CompleteRunRemovesTheMarker) {
   const SceneSpec scene = ParseScene(TwoDeviceScene(""), "test.toml");
   const auto dir = std::filesystem::temp_directory_path() / "shoal_engine_test_complete";
   std::filesystem::remove_all(dir);
-  BeginRunOutput(dir, scene);
-  EXPECT_TRUE(std::filesystem::exists(dir / kIncompleteMarker));
-  Simulation sim(scene, {});
-  sim.Run(nullptr);
-  RunResult r = sim.result();
-  FinishRunOutput(dir, scene, {}, &r);
+  RunIntoFolder(scene, dir);
   EXPECT_FALSE(std::filesystem::exists(dir / kIncompleteMarker));
   EXPECT_THAT(ReadFile(dir / "summary.json"), testing::HasSubstr("\"status\": \"complete\""));
   EXPECT_TRUE(std::filesystem::exists(dir / "scene.resolved.toml"));

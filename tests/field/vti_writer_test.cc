@@ -1,3 +1,5 @@
+// The VTK image data of a solve, written and read back (field/vti_writer.h, vti_reader.h). An
+// independent reader (VTK's own, through Python) checks the same files in tests/python.
 #include "field/vti_writer.h"
 
 #include <gmock/gmock.h>
@@ -5,9 +7,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
+#include "field/vti_reader.h"
 #include "tests/field/internal/field_test_util.h"
 
 namespace shoal::field {
@@ -16,22 +18,10 @@ namespace {
 using ::testing::HasSubstr;
 
 std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p);
+  std::ifstream in(p, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// The values of the DataArray named `name`, parsed back from the ASCII file.
-std::vector<double> ArrayValues(const std::string& xml, const std::string& name) {
-  const std::regex re("Name=\"" + name + "\"[^>]*>([^<]*)</DataArray>");
-  std::smatch m;
-  if (!std::regex_search(xml, m, re)) return {};
-  std::stringstream s(m[1].str());
-  std::vector<double> v;
-  double x;
-  while (s >> x) v.push_back(x);
-  return v;
 }
 
 TEST(WriteFieldsVti, WritesImageDataThatReadsBackExactly) {
@@ -47,12 +37,25 @@ TEST(WriteFieldsVti, WritesImageDataThatReadsBackExactly) {
   EXPECT_THAT(xml, HasSubstr("<VTKFile type=\"ImageData\""));
   EXPECT_THAT(xml, HasSubstr("WholeExtent=\"0 6 0 4 0 3\""));
   EXPECT_THAT(xml, HasSubstr("Spacing=\"0.01 0.01 0.01\""));
-  const std::vector<double> phi = ArrayValues(xml, "phi");
-  ASSERT_EQ(phi.size(), 72u);
-  for (int c = 0; c < 72; ++c) EXPECT_EQ(phi[c], f.phi[c]);  // %.17g round-trips exactly
-  const std::vector<double> e = ArrayValues(xml, "E");
-  ASSERT_EQ(e.size(), 216u);
-  EXPECT_EQ(e[3 * 5 + 1], f.E(1, 5));
+  const VtiImage img = ReadVti(path);
+  EXPECT_EQ(img.nx, 6);
+  EXPECT_EQ(img.ny, 4);
+  EXPECT_EQ(img.nz, 3);
+  EXPECT_EQ(img.spacing.x(), 0.01);
+  const VtiCellArray* phi = img.Find("potential");
+  ASSERT_NE(phi, nullptr);
+  ASSERT_EQ(phi->values.size(), 72u);
+  for (int c = 0; c < 72; ++c) EXPECT_EQ(phi->values[c], f.phi[c]);  // binary: exact
+  const VtiCellArray* e = img.Find("field");
+  ASSERT_NE(e, nullptr);
+  ASSERT_EQ(e->components, 3);
+  EXPECT_EQ(e->values[3 * 5 + 1], f.E(1, 5));
+  const VtiCellArray* sigma = img.Find("conductivity");
+  ASSERT_NE(sigma, nullptr);
+  EXPECT_EQ(sigma->values[0], 0.05);
+  const VtiCellArray* active = img.Find("active");
+  ASSERT_NE(active, nullptr);
+  for (int c = 0; c < 72; ++c) EXPECT_EQ(active->values[c], solver.map().system.active[c]);
   // Only the target is left in the directory (the temporary was renamed).
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
@@ -66,6 +69,18 @@ TEST(WriteFieldsVti, WritesImageDataThatReadsBackExactly) {
 TEST(WriteVti, RejectsAnArrayOfTheWrongSize) {
   const Grid g = MakeTankGrid(Eigen::Vector3d::Zero(), {0.02, 0.02, 0.02}, 0.01, false);
   EXPECT_THROW(WriteVti("/tmp/shoal_bad.vti", g, {{"phi", 1, {1.0, 2.0}}}), InputError);
+}
+
+TEST(ReadVti, RefusesAFileItCannotReadNamingIt) {
+  const auto path = std::filesystem::temp_directory_path() / "shoal_not_vti.vti";
+  std::ofstream(path) << "<VTKFile type=\"PolyData\"></VTKFile>\n";
+  try {
+    ReadVti(path);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("shoal_not_vti.vti"));
+  }
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -1,19 +1,13 @@
 #include "tests/tools/command_harness.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "tools/command_registry.h"
-
-namespace shoal::tools {
-// The registry normally lives in tools/main.cc, which has main() and is not linked here.
-std::vector<CommandEntry>& Commands() {
-  static std::vector<CommandEntry> commands;
-  return commands;
-}
-}  // namespace shoal::tools
 
 namespace shoal::tools::testing {
 
@@ -41,7 +35,9 @@ std::string ReadFile(const std::string& path) {
 }
 
 std::string TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("shoal_tools_test_" + name);
+  // Per process: ctest runs the tests of one program in parallel processes.
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("shoal_tools_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

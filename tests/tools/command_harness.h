@@ -15,7 +15,7 @@ int RunCommand(const std::vector<std::string>& args);
 /// Contents of a text file ("" if it does not exist).
 std::string ReadFile(const std::string& path);
 
-/// A fresh, empty directory under the system temp dir.
+/// A fresh, empty directory under the system temp dir, private to this process.
 std::string TempDir(const std::string& name);
 
 }  // namespace shoal::tools::testing
