@@ -14,7 +14,7 @@ export OMP_WAIT_POLICY=PASSIVE
 export PATH="/usr/bin:$PATH"
 
 # Installs the report's extra packages (freefem++, ffmpeg) and builds everything in Release.
-SHOAL_BENCH_DEPS=1 SHOAL_BUILD_DIR="$build" bash tools/setup.sh
+SHOAL_BENCH_DEPS=1 SHOAL_BUILD_DIR="$build" bash tools/setup.sh --tests
 
 out=$(mktemp)
 {
