@@ -198,11 +198,21 @@ RunFolder::RunFolder(const std::filesystem::path& dir, const SceneSpec& scene)
   if (ec) throw InputError("-o " + dir.string() + ": cannot create the folder: " + ec.message());
   WriteFileAtomic(dir / kIncompleteMarker,
                   "This run has not finished (or was interrupted, or failed); see summary.json.\n");
-  // Files of an earlier run that this one may not rewrite must not survive beside it.
+  // Files of an earlier run that this one may not rewrite must not survive beside it, nor
+  // the temporaries of a run that was killed (".NAME.tmp.XXXXXX", common/atomic_file.h).
   for (const char* f : {"traces.csv", "couplings.csv", "bodies.csv", "fields.pvd"}) {
     std::filesystem::remove(dir / f, ec);
   }
   std::filesystem::remove_all(dir / "fields", ec);
+  std::vector<std::filesystem::path> stale;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() > 1 && name[0] == '.' && name.find(".tmp.") != std::string::npos &&
+        !e.is_directory(ec)) {
+      stale.push_back(e.path());
+    }
+  }
+  for (const auto& p : stale) std::filesystem::remove(p, ec);
   json j;
   j["status"] = "incomplete";
   j["end"] = "running";

@@ -10,3 +10,8 @@ shoal_add_test(shoal_tools_tests
     ${PROJECT_SOURCE_DIR}/tests/field/internal/neumann_box_green.cc
   LIBS OpenMP::OpenMP_CXX)
 shoal_link_tools(shoal_tools_tests)
+
+# `shoal run` as a child process, interrupted by SIGINT / SIGTERM at many moments.
+shoal_add_test(shoal_signal_tests SOURCES signal_test.cc)
+target_compile_definitions(shoal_signal_tests PRIVATE SHOAL_BINARY="$<TARGET_FILE:shoal>")
+add_dependencies(shoal_signal_tests shoal)
