@@ -328,6 +328,35 @@ TEST(RunCommand, BadSetValueIsAnInputErrorNamingTheOption) {
   }
 }
 
+TEST(RunCommand, AFigureThatCannotBeWrittenIsAWarningNotALoss) {
+  // A valid 250-character plot name: the PNG's file name is too long for the file system.
+  const std::string dir = TempDir("shoal_cmd_run_longname");
+  const std::string name(250, 'p');
+  const std::string scene = WriteScene(dir, std::string(kTank3d) + "\n[[output.plot]]\nname = \"" +
+                                                name + "\"\nquantity = \"x\"\n");
+  EXPECT_EQ(RunCommand({"run", scene, "-o", dir + "/out", "-q"}), 0);
+  const std::string summary = ReadFile(dir + "/out/summary.json");
+  EXPECT_THAT(summary, HasSubstr("\"status\": \"complete\""));
+  EXPECT_THAT(summary, HasSubstr(name + ".png: "));  // in figures.errors
+  EXPECT_GT(ReadCsv(dir + "/out/traces.csv").size(), 10u);
+  EXPECT_FALSE(fs::exists(dir + "/out/RUN_INCOMPLETE"));
+}
+
+TEST(RunCommand, MapsOfDevicesWithLongNamesGetFilesOfTheirOwn) {
+  const std::string dir = TempDir("shoal_cmd_run_longdev");
+  std::string text = kTank3d;
+  const std::string a(60, 'a'), b = std::string(60, 'a') + "b";
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"\"D1\"", "\"" + a + "\""},
+                                 {"\"D2\"", "\"" + b + "\""}}) {
+    text.replace(text.find(from), from.size(), to);
+  }
+  text += "\n[[output.field_map]]\ntimes = [0.02]\ndevice = \"" + a +
+          "\"\n\n[[output.field_map]]\ntimes = [0.02]\ndevice = \"" + b + "\"\n";
+  ASSERT_EQ(RunCommand({"run", WriteScene(dir, text), "-o", dir + "/out", "-q"}), 0);
+  EXPECT_TRUE(fs::exists(dir + "/out/field_t0.02_potential_" + a + "_z0.png"));
+  EXPECT_TRUE(fs::exists(dir + "/out/field_t0.02_potential_" + b + "_z0.png"));
+}
+
 TEST(CheckCommand, ValidSceneExitsZeroWithoutWritingAnything) {
   const std::string dir = TempDir("shoal_cmd_check");
   const std::string scene = WriteScene(dir, kTank3d);
