@@ -13,9 +13,12 @@ set(SHOAL_FIELD_SOURCES
   field_solver.cc
   vti_writer.cc
   box_green.cc
+  tank_green.cc
   lattice_box_green.cc
   tank_calibration.cc
+  scattering_source.cc
   internal/lattice_green.cc
+  internal/exp_integral.cc
   internal/face_system_check.cc
   internal/newly_active_guess.cc
 )

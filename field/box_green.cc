@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "common/error.h"
+#include "field/internal/exp_integral.h"
 
 namespace shoal::field {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kEulerGamma = 0.57721566490153286;
+using internal::ExpIntE1;
+using internal::kEulerGamma;
 // Both Ewald sums stop where the Gaussian factor is exp(-kEwaldCut^2) = 4.5e-19:
 // erfc(alpha r_cut) = 3.8e-20, E1(alpha^2 r_cut^2) = 1e-20, exp(-k_cut^2 / 4 alpha^2) = 4.5e-19.
 constexpr double kEwaldCut = 6.5;
@@ -22,33 +24,6 @@ constexpr double kEwaldCut = 6.5;
 constexpr double kAlphaBalance = 1.73;
 // Points closer than this fraction of the largest box side count as coinciding.
 constexpr double kCoincident = 1e-12;
-
-// Exponential integral E1(x), x > 0: power series below 1, continued fraction (modified
-// Lentz) above (Numerical Recipes 3rd ed., sec. 6.3). Relative accuracy ~1e-16.
-double ExpIntE1(double x) {
-  if (x <= 1.0) {
-    double sum = 0, term = 1;
-    for (int k = 1; k < 60; ++k) {
-      term *= -x / k;
-      const double add = -term / k;
-      sum += add;
-      if (std::abs(add) < 1e-18 * std::abs(sum)) break;
-    }
-    return -kEulerGamma - std::log(x) + sum;
-  }
-  constexpr double kTiny = 1e-300;
-  double b = x + 1, c = 1 / kTiny, d = 1 / b, h = d;
-  for (int i = 1; i < 200; ++i) {
-    const double a = -static_cast<double>(i) * i;
-    b += 2;
-    d = 1 / (a * d + b);
-    c = b + a / c;
-    const double del = c * d;
-    h *= del;
-    if (std::abs(del - 1) < 1e-17) break;
-  }
-  return h * std::exp(-x);
-}
 
 std::string Where(const Eigen::Vector3d& p) {
   return fmt::format("({:.6g}, {:.6g}, {:.6g}) m", p.x(), p.y(), p.z());

@@ -11,7 +11,9 @@
 
 #include "field/cholmod_solver.h"
 #include "field/internal/lattice_green.h"
+#include "field/scattering_source.h"
 #include "field/tank_calibration.h"
+#include "field/tank_green.h"
 
 namespace shoal::field {
 
@@ -50,8 +52,13 @@ struct FieldSolver::Impl {
   SolverStats empty_stats;
   std::optional<TankCalibration> calibration;  // when spec.calibration is kHomogeneousTank
   // The emitters' potentials of the last SolveTransfer: iterative solvers start from them
-  // (a warm start; direct solvers leave it empty).
+  // (a warm start; direct solvers leave it empty). kSplit: the scattered fields phi_r.
   Eigen::MatrixXd transfer_fields;
+  // kSplit: the water-only tank's Green's function and the faces carrying the bodies' source
+  // (recomputed after each Update).
+  std::optional<TankGreen> green;
+  BodyFaces body_faces;
+  bool body_faces_valid = false;
 
   int n() const { return static_cast<int>(spec.grid.num_cells()); }
 
@@ -96,7 +103,11 @@ FieldSolver::FieldSolver(const FieldSpec& spec) : impl_(std::make_unique<Impl>()
             g.nx, g.ny, g.nz, g.num_cells(), need / 1e9, limit / 1e9));
   }
   impl_->spec = spec;
-  if (spec.calibration == TransferCalibration::kHomogeneousTank) {
+  if (spec.method == TransferMethod::kSplit) {
+    impl_->green.emplace(g.size(), s, g.is_2d() ? g.sheet_depth : 0.0);
+  }
+  if (spec.method == TransferMethod::kGrid &&
+      spec.calibration == TransferCalibration::kHomogeneousTank) {
     impl_->calibration.emplace(g, s);
   }
   if (!impl_->spec.solver_factory) impl_->spec.solver_factory = MakeCholmodFactory();
@@ -126,6 +137,7 @@ int FieldSolver::Update(const std::vector<Shape>& shapes) {
   m.map = std::move(next);
   m.has_map = true;
   m.shapes = shapes;
+  if (changed > 0) m.body_faces_valid = false;
   return changed;
 }
 
@@ -275,6 +287,7 @@ TransferResult FieldSolver::SolveTransfer(const std::vector<ElectrodePair>& emit
     rp[r] = Stencil(receivers[r].plus);
     rm[r] = Stencil(receivers[r].minus);
   }
+  if (m.spec.method == TransferMethod::kSplit) return SolveTransferSplit(emitters, receivers, ep, em, rp, rm);
   TransferResult out;
   out.R.setZero(nr, ne);
   out.self_R.setZero(ne);
@@ -309,6 +322,101 @@ TransferResult FieldSolver::SolveTransfer(const std::vector<ElectrodePair>& emit
       out.R += m.calibration->Correction(ce, cr);
       out.self_R += m.calibration->SelfCorrection(ce);  // self_R_grid stays the grid value
     }
+  }
+  out.R_scattered = out.R;
+  out.stats = m.solver->stats();
+  return out;
+}
+
+namespace {
+// Coinciding electrodes (a pair that both drives and is read): closer than this [m].
+constexpr double kCoincident = 1e-9;
+}  // namespace
+
+TransferResult FieldSolver::SolveTransferSplit(const std::vector<ElectrodePair>& emitters,
+                                               const std::vector<ElectrodePair>& receivers,
+                                               const std::vector<CellStencil>& ep,
+                                               const std::vector<CellStencil>& em,
+                                               const std::vector<CellStencil>& rp,
+                                               const std::vector<CellStencil>& rm) {
+  Impl& m = *impl_;
+  const Grid& g = m.spec.grid;
+  const TankGreen& green = *m.green;
+  const int ne = static_cast<int>(emitters.size());
+  const int nr = static_cast<int>(receivers.size());
+  TransferResult out;
+  out.R.setZero(nr, ne);
+  out.R_scattered.setZero(nr, ne);
+  out.self_R.setZero(ne);
+  out.self_R_grid.setZero(ne);
+  if (ne == 0) {
+    out.stats = m.solver->stats();
+    return out;
+  }
+  auto rel = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d r = p - g.origin_W;
+    if (g.is_2d()) r.z() = 0;
+    return r;
+  };
+  // The singular part: each emitter electrode as a prepared source of the water-only tank.
+  std::vector<TankGreen::Source> src(2 * ne);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < 2 * ne; ++i) {
+    const Electrode& e = i % 2 == 0 ? emitters[i / 2].plus : emitters[i / 2].minus;
+    src[i] = green.Prepare(rel(e.p_W));
+  }
+  // Electrode self term: the free-space singularity at the electrode's radius (a small sphere,
+  // 2D a line electrode through the sheet) plus the tank's regular part there.
+  const double sigma = m.spec.water_conductivity;
+  constexpr double kPi = std::numbers::pi;
+  auto self_term = [&](const Electrode& e, const TankGreen::Source& s) {
+    const double singular = g.is_2d() ? -std::log(e.radius) / (2 * kPi * sigma * g.sheet_depth)
+                                      : 1 / (4 * kPi * sigma * e.radius);
+    return singular + green.RegularPart(s, e.radius);
+  };
+  // G(x, source) with the self term for an electrode at the source itself.
+  auto coupling = [&](const Electrode& x, const TankGreen::Source& s, const Electrode& se) {
+    if ((x.p_W - se.p_W).norm() < kCoincident) return self_term(se, s);
+    return green.Green(rel(x.p_W), s);
+  };
+  // The bodies' scattering sources.
+  if (!m.body_faces_valid) {
+    const double gw = sigma * (g.is_2d() ? g.sheet_depth : g.h);
+    m.body_faces = FindBodyFaces(g, m.map.system, gw);
+    m.body_faces_valid = true;
+  }
+  std::vector<SparseCells> sources(ne), readings(nr + ne);
+  for (int e = 0; e < ne; ++e) {
+    sources[e] = ScatteringSource(green, g, m.body_faces, {&src[2 * e], &src[2 * e + 1]}, {1.0, -1.0},
+                                  g.h);
+  }
+  for (int r = 0; r < nr; ++r) readings[r] = PairVector(rp[r], rm[r]);
+  for (int e = 0; e < ne; ++e) readings[nr + e] = PairVector(ep[e], em[e]);
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(nr + ne, ne);
+  if (!m.body_faces.empty()) {
+    v = m.solver->SolveBilinear(m.n(), sources, readings, &m.transfer_fields);
+    if (!v.allFinite()) throw NumericalError("field solve returned non-finite readings");
+  }
+  // R = exact water-only transfer + scattered reading.
+  Eigen::MatrixXd analytic(nr, ne);
+#pragma omp parallel for schedule(static) collapse(2)
+  for (int r = 0; r < nr; ++r)
+    for (int e = 0; e < ne; ++e) {
+      const ElectrodePair& a = receivers[r];
+      const ElectrodePair& b = emitters[e];
+      analytic(r, e) = coupling(a.plus, src[2 * e], b.plus) - coupling(a.plus, src[2 * e + 1], b.minus) -
+                       coupling(a.minus, src[2 * e], b.plus) +
+                       coupling(a.minus, src[2 * e + 1], b.minus);
+    }
+  out.R_scattered = v.topRows(nr);
+  out.R = analytic + out.R_scattered;
+  for (int e = 0; e < ne; ++e) {
+    const Electrode& a = emitters[e].plus;
+    const Electrode& b = emitters[e].minus;
+    const double water = self_term(a, src[2 * e]) + self_term(b, src[2 * e + 1]) -
+                         2 * green.Green(rel(a.p_W), src[2 * e + 1]);
+    out.self_R_grid[e] = v(nr + e, e);
+    out.self_R[e] = water + out.self_R_grid[e] + a.contact_resistance + b.contact_resistance;
   }
   out.stats = m.solver->stats();
   return out;

@@ -38,7 +38,25 @@
 
 namespace shoal::field {
 
-/// What SolveTransfer adds to the grid's transfer resistances.
+/// How SolveTransfer computes transfer resistances.
+enum class TransferMethod {
+  /// Singularity subtraction (default; field/scattering_source.h): R = R_s + R_r, R_s the exact
+  /// transfer resistance of the water-only tank (field/tank_green.h, evaluated at the electrodes'
+  /// true positions), R_r the grid's reading of the field the bodies scatter, driven by the
+  /// exact currents of the water-only field through the bodies' faces. Exact in water at any
+  /// electrode position; with bodies the error is the grid's error in the scattered field
+  /// (measured in docs/field-accuracy.md). Self-resistances: the exact water-only self-resistance
+  /// of small spheres (line electrodes in 2D) of the electrodes' radius plus R_r at the pair.
+  /// TransferCalibration has no effect.
+  kSplit,
+  /// The plain finite-volume scheme: trilinear source and reading stencils on the grid's
+  /// potential, the sub-grid radius correction for self-resistances, and the optional
+  /// TransferCalibration. Second order in h at fixed sub-cell positions, but its error depends
+  /// on where an electrode falls in its cell (docs/field-accuracy.md).
+  kGrid,
+};
+
+/// What SolveTransfer adds to the grid's transfer resistances (TransferMethod::kGrid only).
 enum class TransferCalibration {
   /// The grid's R as solved (second-order error, amplified in pairs whose R is a small
   /// difference of large couplings: tests/field/tank_exact_test.cc).
@@ -61,6 +79,8 @@ struct FieldSpec {
   /// Memory budget for the grid arrays [bytes]; 0 = half of the physical memory. A grid whose
   /// estimate (EstimateGridMemoryBytes) exceeds it is refused before anything is allocated.
   double memory_limit_bytes = 0;
+  TransferMethod method = TransferMethod::kSplit;
+  /// kGrid only (obsolete with kSplit, which is exact in the water-only tank).
   TransferCalibration calibration = TransferCalibration::kNone;
   SourceLocation where;  ///< prefix for messages about the spec
 };
@@ -92,8 +112,12 @@ struct TransferResult {
   /// Per emitter: V(E+) - V(E-) per ampere including the sub-grid and contact corrections
   /// (and the calibration's, if on).
   Eigen::VectorXd self_R;
-  /// Per emitter: the grid value V(E+) - V(E-) per ampere, uncorrected.
+  /// Per emitter, the grid's share of self_R: kGrid: the grid value V(E+) - V(E-) per ampere,
+  /// uncorrected; kSplit: the scattered part R_r at the pair (0 in water only).
   Eigen::VectorXd self_R_grid;
+  /// receivers x emitters [ohm]: kSplit: the scattered part R_r of R (what the grid solved; R -
+  /// R_r is the exact water-only value); kGrid: R itself.
+  Eigen::MatrixXd R_scattered;
   SolverStats stats;  ///< the linear solver's counters after this solve
 };
 
@@ -149,6 +173,13 @@ class FieldSolver {
   const SolverStats& solver_stats() const;
 
  private:
+  TransferResult SolveTransferSplit(const std::vector<ElectrodePair>& emitters,
+                                    const std::vector<ElectrodePair>& receivers,
+                                    const std::vector<CellStencil>& ep,
+                                    const std::vector<CellStencil>& em,
+                                    const std::vector<CellStencil>& rp,
+                                    const std::vector<CellStencil>& rm);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

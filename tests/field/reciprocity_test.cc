@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <Eigen/Geometry>
+#include <cstdio>
 
 #include "field/field_solver.h"
 #include "tests/field/internal/field_test_util.h"
@@ -35,29 +36,64 @@ std::vector<ElectrodePair> Dipoles() {
           Pair("D", {0.104, 0.021, 0.099}, {0.143, 0.031, 0.094})};
 }
 
-FieldSpec Spec() { return testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05); }
+FieldSpec Spec(TransferMethod method = TransferMethod::kSplit) {
+  FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05);
+  spec.method = method;
+  return spec;
+}
 
-// The discrete operator is symmetric and sources and readings share weights: R = R^T to
-// rounding of a direct solve (cond ~ 1e6 here).
+// Plain scheme: the discrete operator is symmetric and sources and readings share weights:
+// R = R^T to rounding of a direct solve (cond ~ 1e6 here).
 constexpr double kReciprocityTol = 1e-10;
+// Singularity subtraction: the exact part is symmetric, the scattered part is read with the
+// receivers' stencils from sources built from the emitters' exact currents, so R - R^T is the
+// grid's error in the scattered field: with these bodies of 1.2-2.5 cm at h = 1 cm, measured
+// 1.4e-5 (3D) and 1.7e-4 (2D) of the largest |R|, and up to 0.6% / 0.7% of the smaller pair
+// entries (printed). Bound: 3x the measured 2D value.
+constexpr double kSplitReciprocityTol = 5e-4;
+
+// Largest |R_ij - R_ji| over |R_ij| + |R_ji| of the off-diagonal entries, and over max |R|.
+std::pair<double, double> Asymmetry(const Eigen::MatrixXd& r) {
+  double pairwise = 0;
+  for (int i = 0; i < r.rows(); ++i)
+    for (int j = 0; j < i; ++j) {
+      pairwise = std::max(pairwise, std::abs(r(i, j) - r(j, i)) / (std::abs(r(i, j)) + std::abs(r(j, i))));
+    }
+  return {pairwise, (r - r.transpose()).cwiseAbs().maxCoeff() / r.cwiseAbs().maxCoeff()};
+}
 
 TEST(Reciprocity, TransferMatrixIsSymmetricWithObstacles) {
-  FieldSolver solver(Spec());
+  FieldSolver solver(Spec(TransferMethod::kGrid));
   solver.Update(Obstacles());
   const TransferResult t = solver.SolveTransfer(Dipoles(), Dipoles());
-  const double scale = t.R.cwiseAbs().maxCoeff();
-  EXPECT_LT((t.R - t.R.transpose()).cwiseAbs().maxCoeff() / scale, kReciprocityTol);
+  EXPECT_LT(Asymmetry(t.R).second, kReciprocityTol);
   // The diagonal is the grid self-resistance of each pair.
   for (int i = 0; i < t.R.rows(); ++i) EXPECT_DOUBLE_EQ(t.R(i, i), t.self_R_grid[i]);
 }
 
 TEST(Reciprocity, HoldsIn2D) {
   FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.5, true);
+  spec.method = TransferMethod::kGrid;
   FieldSolver solver(spec);
   solver.Update(Obstacles());
   const TransferResult t = solver.SolveTransfer(Dipoles(), Dipoles());
-  EXPECT_LT((t.R - t.R.transpose()).cwiseAbs().maxCoeff() / t.R.cwiseAbs().maxCoeff(),
-            kReciprocityTol);
+  EXPECT_LT(Asymmetry(t.R).second, kReciprocityTol);
+}
+
+TEST(Reciprocity, HoldsToTheScatteredFieldsErrorWithSingularitySubtraction) {
+  for (bool two_d : {false, true}) {
+    FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, two_d ? 0.5 : 0.05, two_d);
+    FieldSolver solver(spec);
+    solver.Update(Obstacles());
+    const TransferResult t = solver.SolveTransfer(Dipoles(), Dipoles());
+    const auto [pairwise, of_max] = Asymmetry(t.R);
+    std::printf("%s: |R - R^T| <= %.2e of max |R|, pairwise <= %.2e\n", two_d ? "2D" : "3D",
+                of_max, pairwise);
+    EXPECT_LT(of_max, kSplitReciprocityTol) << (two_d ? "2D" : "3D");
+    // The diagonal (each pair read at its own electrodes) is the self-resistance without the
+    // contact resistances (0 here).
+    for (int i = 0; i < t.R.rows(); ++i) EXPECT_NEAR(t.R(i, i) / t.self_R[i], 1.0, 1e-14);
+  }
 }
 
 TEST(Ground, VoltageDifferencesDoNotDependOnTheGroundCell) {

@@ -122,6 +122,13 @@ TEST(DefaultSolveBilinear, KeepsThePotentialsInFieldsAsTheNextWarmStart) {
 }
 
 // ---- FieldSolver::SolveTransfer against the full-potential readings ------------------------
+// (the plain scheme, TransferMethod::kGrid, whose R is a bilinear form of the grid operator)
+
+FieldSpec GridSpec(const Eigen::Vector3d& size, double h, double sigma, bool two_d = false) {
+  FieldSpec spec = testing::TankSpec(size, h, sigma, two_d);
+  spec.method = TransferMethod::kGrid;
+  return spec;
+}
 
 std::vector<ElectrodePair> Dipoles() {
   return {Pair("A", {0.031, 0.043, 0.052}, {0.061, 0.047, 0.048}),
@@ -184,7 +191,7 @@ void ExpectTransferLikeFullPotentials(FieldSolver& solver, const std::string& wh
 }
 
 TEST(SolveTransfer, CholmodReadingsEqualTheFullPotentialReadingsIn3D) {
-  FieldSolver solver(testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05));
+  FieldSolver solver(GridSpec({0.3, 0.16, 0.12}, 0.01, 0.05));
   solver.Update(Obstacles(0));
   ExpectTransferLikeFullPotentials(solver, "setup");
   solver.Update(Obstacles(0.013));  // a refactorisation (3D)
@@ -193,7 +200,7 @@ TEST(SolveTransfer, CholmodReadingsEqualTheFullPotentialReadingsIn3D) {
 }
 
 TEST(SolveTransfer, CholmodReadingsEqualTheFullPotentialReadingsIn2DThroughUpdowns) {
-  FieldSolver solver(testing::TankSpec({0.3, 0.16, 0.12}, 0.005, 0.5, true));
+  FieldSolver solver(GridSpec({0.3, 0.16, 0.12}, 0.005, 0.5, true));
   for (int step = 0; step < 6; ++step) {
     solver.Update(Obstacles(0.0021 * step));  // moves of under half a cell
     ExpectTransferLikeFullPotentials(solver, "step " + std::to_string(step));
@@ -203,7 +210,7 @@ TEST(SolveTransfer, CholmodReadingsEqualTheFullPotentialReadingsIn2DThroughUpdow
 
 TEST(SolveTransfer, PfmgReadingsEqualTheFullPotentialReadings) {
   for (bool two_d : {true, false}) {
-    FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05, two_d);
+    FieldSpec spec = GridSpec({0.3, 0.16, 0.12}, 0.01, 0.05, two_d);
     spec.solver_factory = [](const FaceSystem&) -> std::unique_ptr<LinearSolver> {
       return std::make_unique<PfmgSolver>();
     };
