@@ -59,6 +59,17 @@ struct FieldSolver::Impl {
   std::optional<TankGreen> green;
   BodyFaces body_faces;
   bool body_faces_valid = false;
+  // kSplit: what PredictTransfer reuses. The last solve's electrode positions (E+, E- per
+  // emitter, then R+, R- per receiver), shapes and scattered parts; the solve before it (same
+  // layout) and the motion between the two.
+  struct Solved {
+    std::vector<Eigen::Vector3d> electrodes;
+    std::vector<Shape> shapes;
+    Eigen::MatrixXd R_scattered;
+    Eigen::VectorXd self_scattered;
+  };
+  std::optional<Solved> last, previous;
+  double previous_motion = 0;  // [m] between `previous` and `last`
 
   int n() const { return static_cast<int>(spec.grid.num_cells()); }
 
@@ -331,7 +342,134 @@ TransferResult FieldSolver::SolveTransfer(const std::vector<ElectrodePair>& emit
 namespace {
 // Coinciding electrodes (a pair that both drives and is read): closer than this [m].
 constexpr double kCoincident = 1e-9;
+
+std::vector<Eigen::Vector3d> ElectrodePositions(const std::vector<ElectrodePair>& emitters,
+                                                const std::vector<ElectrodePair>& receivers) {
+  std::vector<Eigen::Vector3d> p;
+  for (const auto& e : emitters) {
+    p.push_back(e.plus.p_W);
+    p.push_back(e.minus.p_W);
+  }
+  for (const auto& r : receivers) {
+    p.push_back(r.plus.p_W);
+    p.push_back(r.minus.p_W);
+  }
+  return p;
+}
+
+// Largest displacement [m] of an electrode or a shape point between two states (shapes
+// matched by index; a rotation counts as angle x the shape's bounding half-diagonal).
+double Motion(const std::vector<Eigen::Vector3d>& a,
+              const std::vector<Shape>& sa,
+              const std::vector<Eigen::Vector3d>& b,
+              const std::vector<Shape>& sb) {
+  double m = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) m = std::max(m, (a[i] - b[i]).norm());
+  for (size_t i = 0; i < sa.size() && i < sb.size(); ++i) {
+    const auto [lo, hi] = BoundingBox_W(sa[i]);
+    const double reach = 0.5 * (hi - lo).norm();
+    const Eigen::Matrix3d dr = sa[i].R_WB.transpose() * sb[i].R_WB;
+    const double angle = std::acos(std::clamp(0.5 * (dr.trace() - 1), -1.0, 1.0));
+    m = std::max(m, (sa[i].p_W - sb[i].p_W).norm() + angle * reach);
+  }
+  return m;
+}
 }  // namespace
+
+void FieldSolver::WaterTransfer(const std::vector<ElectrodePair>& emitters,
+                                const std::vector<ElectrodePair>& receivers,
+                                Eigen::MatrixXd* R,
+                                Eigen::VectorXd* self) const {
+  const Impl& m = *impl_;
+  const Grid& g = m.spec.grid;
+  const TankGreen& green = *m.green;
+  const int ne = static_cast<int>(emitters.size());
+  const int nr = static_cast<int>(receivers.size());
+  auto rel = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d r = p - g.origin_W;
+    if (g.is_2d()) r.z() = 0;
+    return r;
+  };
+  // Each emitter electrode as a prepared source of the water-only tank.
+  std::vector<TankGreen::Source> src(2 * ne);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < 2 * ne; ++i) {
+    const Electrode& e = i % 2 == 0 ? emitters[i / 2].plus : emitters[i / 2].minus;
+    src[i] = green.Prepare(rel(e.p_W));
+  }
+  // Electrode self term: the free-space singularity at the electrode's radius (a small sphere,
+  // 2D a line electrode through the sheet) plus the tank's regular part there.
+  const double sigma = m.spec.water_conductivity;
+  constexpr double kPi = std::numbers::pi;
+  auto self_term = [&](const Electrode& e, const TankGreen::Source& s) {
+    const double singular = g.is_2d() ? -std::log(e.radius) / (2 * kPi * sigma * g.sheet_depth)
+                                      : 1 / (4 * kPi * sigma * e.radius);
+    return singular + green.RegularPart(s, e.radius);
+  };
+  // G(x, source) with the self term for an electrode at the source itself.
+  auto coupling = [&](const Electrode& x, const TankGreen::Source& s, const Electrode& se) {
+    if ((x.p_W - se.p_W).norm() < kCoincident) return self_term(se, s);
+    return green.Green(rel(x.p_W), s);
+  };
+  R->resize(nr, ne);
+#pragma omp parallel for schedule(static) collapse(2)
+  for (int r = 0; r < nr; ++r)
+    for (int e = 0; e < ne; ++e) {
+      const ElectrodePair& a = receivers[r];
+      const ElectrodePair& b = emitters[e];
+      (*R)(r, e) = coupling(a.plus, src[2 * e], b.plus) - coupling(a.plus, src[2 * e + 1], b.minus) -
+                   coupling(a.minus, src[2 * e], b.plus) + coupling(a.minus, src[2 * e + 1], b.minus);
+    }
+  self->resize(ne);
+  for (int e = 0; e < ne; ++e) {
+    const Electrode& a = emitters[e].plus;
+    const Electrode& b = emitters[e].minus;
+    (*self)[e] = self_term(a, src[2 * e]) + self_term(b, src[2 * e + 1]) -
+                 2 * green.Green(rel(a.p_W), src[2 * e + 1]) + a.contact_resistance +
+                 b.contact_resistance;
+  }
+}
+
+TransferPrediction FieldSolver::PredictTransfer(const std::vector<ElectrodePair>& emitters,
+                                                const std::vector<ElectrodePair>& receivers,
+                                                const std::vector<Shape>& shapes) const {
+  const Impl& m = *impl_;
+  if (m.spec.method != TransferMethod::kSplit) {
+    throw InputError("PredictTransfer: needs TransferMethod::kSplit");
+  }
+  const int ne = static_cast<int>(emitters.size()), nr = static_cast<int>(receivers.size());
+  if (!m.last || m.last->R_scattered.rows() != nr || m.last->R_scattered.cols() != ne ||
+      m.last->shapes.size() != shapes.size()) {
+    throw InputError(fmt::format(
+        "PredictTransfer: {} emitters, {} receivers and {} shapes do not match the last"
+        " SolveTransfer; solve first",
+        ne, nr, shapes.size()));
+  }
+  for (const auto& p : emitters) {
+    ValidateElectrode(p.plus);
+    ValidateElectrode(p.minus);
+  }
+  for (const auto& p : receivers) {
+    ValidateElectrode(p.plus);
+    ValidateElectrode(p.minus);
+  }
+  TransferPrediction out;
+  WaterTransfer(emitters, receivers, &out.R, &out.self_R);
+  out.R += m.last->R_scattered;
+  out.self_R += m.last->self_scattered;
+  out.motion = Motion(ElectrodePositions(emitters, receivers), shapes, m.last->electrodes,
+                      m.last->shapes);
+  if (m.previous && m.previous_motion > 0) {
+    const double scale = out.motion / m.previous_motion;
+    out.R_error = (m.last->R_scattered - m.previous->R_scattered).cwiseAbs() * scale;
+    out.self_R_error = (m.last->self_scattered - m.previous->self_scattered).cwiseAbs() * scale;
+  } else {
+    const double scale = out.motion / m.spec.grid.h;
+    out.R_error = m.last->R_scattered.cwiseAbs() * scale;
+    out.self_R_error = m.last->self_scattered.cwiseAbs() * scale;
+  }
+  return out;
+}
 
 TransferResult FieldSolver::SolveTransferSplit(const std::vector<ElectrodePair>& emitters,
                                                const std::vector<ElectrodePair>& receivers,
@@ -358,37 +496,22 @@ TransferResult FieldSolver::SolveTransferSplit(const std::vector<ElectrodePair>&
     if (g.is_2d()) r.z() = 0;
     return r;
   };
-  // The singular part: each emitter electrode as a prepared source of the water-only tank.
   std::vector<TankGreen::Source> src(2 * ne);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < 2 * ne; ++i) {
     const Electrode& e = i % 2 == 0 ? emitters[i / 2].plus : emitters[i / 2].minus;
     src[i] = green.Prepare(rel(e.p_W));
   }
-  // Electrode self term: the free-space singularity at the electrode's radius (a small sphere,
-  // 2D a line electrode through the sheet) plus the tank's regular part there.
-  const double sigma = m.spec.water_conductivity;
-  constexpr double kPi = std::numbers::pi;
-  auto self_term = [&](const Electrode& e, const TankGreen::Source& s) {
-    const double singular = g.is_2d() ? -std::log(e.radius) / (2 * kPi * sigma * g.sheet_depth)
-                                      : 1 / (4 * kPi * sigma * e.radius);
-    return singular + green.RegularPart(s, e.radius);
-  };
-  // G(x, source) with the self term for an electrode at the source itself.
-  auto coupling = [&](const Electrode& x, const TankGreen::Source& s, const Electrode& se) {
-    if ((x.p_W - se.p_W).norm() < kCoincident) return self_term(se, s);
-    return green.Green(rel(x.p_W), s);
-  };
   // The bodies' scattering sources.
   if (!m.body_faces_valid) {
-    const double gw = sigma * (g.is_2d() ? g.sheet_depth : g.h);
+    const double gw = m.spec.water_conductivity * (g.is_2d() ? g.sheet_depth : g.h);
     m.body_faces = FindBodyFaces(g, m.map.system, gw);
     m.body_faces_valid = true;
   }
   std::vector<SparseCells> sources(ne), readings(nr + ne);
   for (int e = 0; e < ne; ++e) {
-    sources[e] = ScatteringSource(green, g, m.body_faces, {&src[2 * e], &src[2 * e + 1]}, {1.0, -1.0},
-                                  g.h);
+    sources[e] = ScatteringSource(green, g, m.body_faces, {&src[2 * e], &src[2 * e + 1]},
+                                  {1.0, -1.0}, g.h);
   }
   for (int r = 0; r < nr; ++r) readings[r] = PairVector(rp[r], rm[r]);
   for (int e = 0; e < ne; ++e) readings[nr + e] = PairVector(ep[e], em[e]);
@@ -398,26 +521,29 @@ TransferResult FieldSolver::SolveTransferSplit(const std::vector<ElectrodePair>&
     if (!v.allFinite()) throw NumericalError("field solve returned non-finite readings");
   }
   // R = exact water-only transfer + scattered reading.
-  Eigen::MatrixXd analytic(nr, ne);
-#pragma omp parallel for schedule(static) collapse(2)
-  for (int r = 0; r < nr; ++r)
-    for (int e = 0; e < ne; ++e) {
-      const ElectrodePair& a = receivers[r];
-      const ElectrodePair& b = emitters[e];
-      analytic(r, e) = coupling(a.plus, src[2 * e], b.plus) - coupling(a.plus, src[2 * e + 1], b.minus) -
-                       coupling(a.minus, src[2 * e], b.plus) +
-                       coupling(a.minus, src[2 * e + 1], b.minus);
-    }
+  Eigen::MatrixXd water;
+  Eigen::VectorXd water_self;
+  WaterTransfer(emitters, receivers, &water, &water_self);
   out.R_scattered = v.topRows(nr);
-  out.R = analytic + out.R_scattered;
-  for (int e = 0; e < ne; ++e) {
-    const Electrode& a = emitters[e].plus;
-    const Electrode& b = emitters[e].minus;
-    const double water = self_term(a, src[2 * e]) + self_term(b, src[2 * e + 1]) -
-                         2 * green.Green(rel(a.p_W), src[2 * e + 1]);
-    out.self_R_grid[e] = v(nr + e, e);
-    out.self_R[e] = water + out.self_R_grid[e] + a.contact_resistance + b.contact_resistance;
+  out.R = water + out.R_scattered;
+  for (int e = 0; e < ne; ++e) out.self_R_grid[e] = v(nr + e, e);
+  out.self_R = water_self + out.self_R_grid;
+  // Keep what PredictTransfer needs; the solve before this one stays as history if the layout
+  // (emitter, receiver and shape counts) is unchanged.
+  Impl::Solved now{ElectrodePositions(emitters, receivers), m.shapes, out.R_scattered,
+                   out.self_R_grid};
+  if (m.last && m.last->R_scattered.rows() == nr && m.last->R_scattered.cols() == ne &&
+      m.last->shapes.size() == m.shapes.size()) {
+    const double motion = Motion(now.electrodes, now.shapes, m.last->electrodes, m.last->shapes);
+    if (motion > 0) {
+      m.previous = std::move(m.last);
+      m.previous_motion = motion;
+    }
+  } else {
+    m.previous.reset();
+    m.previous_motion = 0;
   }
+  m.last = std::move(now);
   out.stats = m.solver->stats();
   return out;
 }

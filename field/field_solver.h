@@ -121,6 +121,21 @@ struct TransferResult {
   SolverStats stats;  ///< the linear solver's counters after this solve
 };
 
+/// SolveTransfer's R at the current electrode positions between full solves (kSplit):
+/// PredictTransfer.
+struct TransferPrediction {
+  /// receivers x emitters [ohm]: the exact water-only part at the given positions plus the
+  /// scattered part R_r of the last SolveTransfer (held).
+  Eigen::MatrixXd R;
+  Eigen::VectorXd self_R;  ///< per emitter [ohm], likewise (contact resistances included)
+  /// Estimated |R - R_solve| [ohm] per entry, R_solve what SolveTransfer would give now (see
+  /// PredictTransfer); same shape as R.
+  Eigen::MatrixXd R_error;
+  Eigen::VectorXd self_R_error;  ///< the same for self_R
+  /// [m] largest displacement of an electrode or shape since the last solve.
+  double motion = 0;
+};
+
 class FieldSolver {
  public:
   /// Validates `spec` (InputError naming key, value and range, prefixed by spec.where) and
@@ -145,6 +160,26 @@ class FieldSolver {
   /// sealed-off pocket (naming it), NumericalError if the solve fails.
   TransferResult SolveTransfer(const std::vector<ElectrodePair>& emitters,
                                const std::vector<ElectrodePair>& receivers);
+
+  /// Cheap R between full solves (TransferMethod::kSplit only). Contract:
+  /// - Requires a previous SolveTransfer with the same numbers of emitters and receivers, in
+  ///   the same order (pairs matched by index), and `shapes` with as many shapes as the map of
+  ///   that solve (InputError otherwise). Does not call the linear solver, rasterise or change
+  ///   any state; cost: the exact water-only part (an Ewald evaluation per electrode coupling,
+  ///   ~3 us each).
+  /// - R = R_s(current positions) + R_r(last solve): the water-only part is exact at the given
+  ///   positions, the part the bodies scatter is held.
+  /// - R_error estimates |R - R_solve| by the change of R_r between the last two solves with
+  ///   this layout, scaled by the motion since the last solve over the motion between them
+  ///   (motion: the largest displacement of an electrode or a shape point, rotations as angle x
+  ///   bounding half-diagonal). Without such a pair of solves it is |R_r| x motion / h (R_r
+  ///   assumed to change by its own size per cell of motion). It is an estimate for steady
+  ///   motion, not a bound: measured against full solves in tests/field/prediction_test.cc.
+  /// The engine re-solves when R_error, carried through its gain chain, exceeds its tolerance
+  /// (issue 12: 1e-3 of the largest gain into a receiver).
+  TransferPrediction PredictTransfer(const std::vector<ElectrodePair>& emitters,
+                                     const std::vector<ElectrodePair>& receivers,
+                                     const std::vector<Shape>& shapes) const;
 
   /// Fields of the superposed drive: currents[e] amperes through emitters[e].
   CellFields ComputeFields(const std::vector<ElectrodePair>& emitters,
@@ -173,6 +208,11 @@ class FieldSolver {
   const SolverStats& solver_stats() const;
 
  private:
+  // The exact water-only transfer and self-resistances (kSplit; contact resistances included).
+  void WaterTransfer(const std::vector<ElectrodePair>& emitters,
+                     const std::vector<ElectrodePair>& receivers,
+                     Eigen::MatrixXd* R,
+                     Eigen::VectorXd* self) const;
   TransferResult SolveTransferSplit(const std::vector<ElectrodePair>& emitters,
                                     const std::vector<ElectrodePair>& receivers,
                                     const std::vector<CellStencil>& ep,

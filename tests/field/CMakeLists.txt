@@ -20,6 +20,7 @@ set(SHOAL_FIELD_TEST_SOURCES
   vti_writer_test.cc
   self_resistance_2d_test.cc
   transfer_readings_test.cc
+  prediction_test.cc
   internal/neumann_box_green_test.cc
   internal/neumann_box_green.cc
 )
@@ -31,7 +32,9 @@ set(SHOAL_FIELD_ACCURACY_TEST_SOURCES
   tank_exact_test.cc
   sphere_test.cc
   tank_calibration_test.cc
+  split_accuracy_test.cc
   internal/neumann_box_green.cc
+  internal/sphere_reference.cc
 )
 shoal_add_test(shoal_field_accuracy_tests SOURCES ${SHOAL_FIELD_ACCURACY_TEST_SOURCES}
   LIBS shoal_field)
