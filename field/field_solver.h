@@ -7,12 +7,26 @@
 ///   TransferResult t = solver.SolveTransfer(emitters, receivers);   // R, no full fields
 ///
 /// Transfer resistance R(r, e) [ohm]: the voltage phi(R+) - phi(R-) at receiver pair r per
-/// ampere driven into emitter pair e (in at E+, out at E-). Because sources and readings use
-/// the same trilinear weights, R(r, e) = R(e, r) exactly in the discrete scheme.
+/// ampere driven into emitter pair e (in at E+, out at E-).
 ///
-/// Self-resistance of a driven pair (the pair's own voltage per ampere, for the current
-/// drive and the current mode): the grid value V(E+) - V(E-) plus, per electrode, the
-/// sub-grid correction for its real radius a and its contact resistance Rc:
+/// Default method (TransferMethod::kSplit, singularity subtraction; docs/field-accuracy.md
+/// section 8): R = R_s + R_r. R_s is the exact transfer resistance of the water-only tank at the
+/// electrodes' true positions (field/tank_green.h); R_r is the grid's reading (trilinear
+/// stencils of the receivers) of the field phi_r that the bodies scatter, solved from the
+/// source b of field/scattering_source.h. Exact in water whatever the electrodes' sub-cell
+/// positions; reciprocal to the scattered part's discretisation error (measured). The
+/// self-resistance of a driven pair is the exact water-only value of small spheres (2D: line
+/// electrodes through the sheet) of the electrodes' radius, plus R_r at the pair, plus the
+/// contact resistances. A receiver electrode at the position of an emitter electrode (a pair
+/// that drives and is read) couples through that self term, so R(e, e) = self_R - contacts.
+/// Between full solves, PredictTransfer re-evaluates R_s at new positions and holds R_r, with an
+/// error estimate (its contract below). Warm starts: the iterative solvers start each solve from
+/// the previous phi_r, which changes smoothly as emitters move (b lives on the bodies).
+///
+/// Plain method (TransferMethod::kGrid): sources and readings use the same trilinear weights,
+/// so R(r, e) = R(e, r) exactly in the discrete scheme, and the self-resistance of a driven pair
+/// is the grid value V(E+) - V(E-) plus, per electrode, the sub-grid correction for its real
+/// radius a and its contact resistance Rc:
 ///   3D: Delta = 1 / (4 pi sigma a) - (sum_ij w_i w_j G3(c_i - c_j)) / (sigma h),
 ///   2D: Delta = [ln(h / a) - gamma - 1.5 ln 2] / (2 pi sigma d)
 ///               + (sum_ij w_i w_j D2(c_i - c_j)) / (sigma d),
@@ -150,12 +164,14 @@ class FieldSolver {
   /// changed cells. Throws InputError for an invalid shape, NumericalError if the solver fails.
   int Update(const std::vector<Shape>& shapes);
 
-  /// Transfer resistances between every emitter and every receiver pair, and the emitters'
-  /// self-resistances, from LinearSolver::SolveBilinear with one source per emitter pair and
-  /// one reading per receiver pair and per emitter pair (CHOLMOD: sparse forward solves, no
-  /// full potential; PFMG: one multi-RHS solve warm-started from the previous call's
-  /// potentials, read). Adds the calibration if spec.calibration asks for it. Requires
-  /// Update().
+  /// The full solve: transfer resistances between every emitter and every receiver pair, and
+  /// the emitters' self-resistances, from LinearSolver::SolveBilinear with one source per
+  /// emitter pair (kSplit: the bodies' scattering source; kGrid: the electrode stencils) and one
+  /// reading per receiver pair and per emitter pair (CHOLMOD: sparse forward solves, no full
+  /// potential; iterative solvers: one multi-RHS solve warm-started from the previous call's
+  /// potentials, read). kSplit: without bodies nothing is solved. kGrid: adds the calibration if
+  /// spec.calibration asks for it. Requires Update(). Results are bitwise the same for any
+  /// thread count.
   /// Throws InputError if an electrode is outside the water, inside an insulator or in a
   /// sealed-off pocket (naming it), NumericalError if the solve fails.
   TransferResult SolveTransfer(const std::vector<ElectrodePair>& emitters,

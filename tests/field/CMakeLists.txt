@@ -21,6 +21,7 @@ set(SHOAL_FIELD_TEST_SOURCES
   self_resistance_2d_test.cc
   transfer_readings_test.cc
   prediction_test.cc
+  tank_green_test.cc
   internal/neumann_box_green_test.cc
   internal/neumann_box_green.cc
 )

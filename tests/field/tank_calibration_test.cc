@@ -53,6 +53,13 @@ std::vector<Eigen::Vector3d> OddPoints() {
           {0.2277, 0.1199, 0.0},    {0.0555, 0.0333, 0.1011}, {0.2999, 0.1402, 0.0205}};
 }
 
+// The calibration corrects the plain scheme (TransferMethod::kGrid); every solver here uses it.
+FieldSpec GridSpec(const Eigen::Vector3d& size, double h, double sigma, bool two_d = false) {
+  FieldSpec spec = testing::TankSpec(size, h, sigma, two_d);
+  spec.method = TransferMethod::kGrid;
+  return spec;
+}
+
 CalibrationPair ToCalibration(const FieldSolver& s, const ElectrodePair& p) {
   return {{p.plus.p_W, s.Stencil(p.plus).terms}, {p.minus.p_W, s.Stencil(p.minus).terms}};
 }
@@ -237,7 +244,7 @@ constexpr double kDirectNormalisedTol = 1e-11;
 
 TEST(LatticeBoxGreen, MatchesADirectSolveIn3D) {
   for (double h : {0.02, 0.01}) {
-    const Agreement a = LatticeVsDirect(testing::TankSpec(kTank, h, kSigma), LatticeTestPairs());
+    const Agreement a = LatticeVsDirect(GridSpec(kTank, h, kSigma), LatticeTestPairs());
     std::printf(
         "lattice mode sum vs CHOLMOD, 3D h = %g m: max difference %.2e relative, %.2e of"
         " sqrt(R_ee R_rr)\n",
@@ -252,6 +259,7 @@ TEST(LatticeBoxGreen, MatchesADirectSolveWithAnotherLineAxis) {
   FieldSpec spec;
   spec.grid = MakeTankGrid(-0.5 * size, size, 0.02, false);
   spec.water_conductivity = 0.3;
+  spec.method = TransferMethod::kGrid;
   std::vector<ElectrodePair> pairs;
   for (const ElectrodePair& p : LatticeTestPairs()) {
     const Eigen::Vector3d a(p.plus.p_W.z(), p.plus.p_W.x(), p.plus.p_W.y());
@@ -263,7 +271,7 @@ TEST(LatticeBoxGreen, MatchesADirectSolveWithAnotherLineAxis) {
 }
 
 TEST(LatticeBoxGreen, MatchesADirectSolveIn2D) {
-  const FieldSpec spec = testing::TankSpec({0.32, 0.16, 0.05}, 0.005, kSigma, /*two_d=*/true);
+  const FieldSpec spec = GridSpec({0.32, 0.16, 0.05}, 0.005, kSigma, /*two_d=*/true);
   std::vector<ElectrodePair> pairs;
   for (ElectrodePair p : LatticeTestPairs()) {  // into the sheet: z at mid-depth
     p.plus.p_W.z() = p.minus.p_W.z() = 0.025;
@@ -300,7 +308,7 @@ TEST(TankCalibration, HomogeneousTankPairsAreExactAtOneCentimetre) {
   // rounding, so R_cal is the Ewald value and this compares Ewald with the cosine series
   // (plus CHOLMOD's rounding times kappa). Expected ~1e-10; the target is 1e-3.
   constexpr double kTol = 1e-8;
-  FieldSolver solver(testing::TankSpec(kTank, 0.01, kSigma));
+  FieldSolver solver(GridSpec(kTank, 0.01, kSigma));
   solver.Update({});
   const std::vector<ElectrodePair> rx = Receivers();
   const TransferResult t = solver.SolveTransfer({Emitter()}, rx);
@@ -338,7 +346,7 @@ TEST(TankCalibration, CalibratedSelfResistanceIsThatOfSmallSpheres) {
   const std::vector<ElectrodePair> pairs = {
       Emitter(), Pair("C", {0.105, 0.045, 0.045}, {0.205, 0.115, 0.075}, 5e-4),
       Pair("odd", {0.0555, 0.0333, 0.1011}, {0.1613, 0.0791, 0.0588}, 2e-3)};
-  FieldSolver solver(testing::TankSpec(kTank, 0.01, kSigma));
+  FieldSolver solver(GridSpec(kTank, 0.01, kSigma));
   solver.Update({});
   const TransferResult t = solver.SolveTransfer(pairs, pairs);
   const TankCalibration cal(solver.model().grid, kSigma);
@@ -368,7 +376,7 @@ TEST(TankCalibration, SheetPairsAndSelfResistancesAreExactIn2D) {
   constexpr double kTol = 1e-8, kSelfTol = 1e-7;
   constexpr double kDepth = 0.05;
   const Eigen::Vector2d sheet(0.32, 0.16);
-  FieldSolver solver(testing::TankSpec({0.32, 0.16, kDepth}, 0.01, kSigma, /*two_d=*/true));
+  FieldSolver solver(GridSpec({0.32, 0.16, kDepth}, 0.01, kSigma, /*two_d=*/true));
   solver.Update({});
   std::vector<ElectrodePair> pairs;
   for (ElectrodePair p : Receivers()) {
@@ -423,7 +431,7 @@ struct Level {
 };
 
 Level SolveWithSphere(double h, bool pfmg) {
-  FieldSpec spec = testing::TankSpec(kTank, h, kSigma);
+  FieldSpec spec = GridSpec(kTank, h, kSigma);
   if (pfmg) {
     SolverStrategyOptions o;
     o.kind = SolverKind::kPfmg;

@@ -1,6 +1,7 @@
 // The insulating tank against its exact solution (Neumann Green's function of the box,
 // tests/field/internal/neumann_box_green.h): dipole-to-dipole transfer resistances at three
-// resolutions, collinear, side by side and oblique pairs.
+// resolutions, collinear, side by side and oblique pairs, with the plain finite-volume scheme
+// (TransferMethod::kGrid). The default method is exact in this tank (split_accuracy_test.cc).
 
 #include <gtest/gtest.h>
 
@@ -88,6 +89,7 @@ double Exact(const ElectrodePair& e, const ElectrodePair& r) {
 std::vector<double> Numerical(double h,
                               TransferCalibration calibration = TransferCalibration::kNone) {
   FieldSpec spec = testing::TankSpec(kTank, h, kSigma);
+  spec.method = TransferMethod::kGrid;  // the plain scheme (the default is exact here)
   spec.calibration = calibration;
   FieldSolver solver(spec);
   solver.Update({});
