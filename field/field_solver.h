@@ -9,8 +9,7 @@
 /// Transfer resistance R(r, e) [ohm]: the voltage phi(R+) - phi(R-) at receiver pair r per
 /// ampere driven into emitter pair e (in at E+, out at E-).
 ///
-/// Default method (TransferMethod::kSplit, singularity subtraction; docs/field-accuracy.md
-/// section 8): R = R_s + R_r. R_s is the exact transfer resistance of the water-only tank at the
+/// TransferMethod::kSplit (singularity subtraction, opt-in; docs/field-accuracy.md section 8): R = R_s + R_r. R_s is the exact transfer resistance of the water-only tank at the
 /// electrodes' true positions (field/tank_green.h); R_r is the grid's reading (trilinear
 /// stencils of the receivers) of the field phi_r that the bodies scatter, solved from the
 /// source b of field/scattering_source.h. Exact in water whatever the electrodes' sub-cell
@@ -23,7 +22,7 @@
 /// error estimate (its contract below). Warm starts: the iterative solvers start each solve from
 /// the previous phi_r, which changes smoothly as emitters move (b lives on the bodies).
 ///
-/// Plain method (TransferMethod::kGrid): sources and readings use the same trilinear weights,
+/// Plain method (TransferMethod::kGrid, the default): sources and readings use the same trilinear weights,
 /// so R(r, e) = R(e, r) exactly in the discrete scheme, and the self-resistance of a driven pair
 /// is the grid value V(E+) - V(E-) plus, per electrode, the sub-grid correction for its real
 /// radius a and its contact resistance Rc:
@@ -54,16 +53,18 @@ namespace shoal::field {
 
 /// How SolveTransfer computes transfer resistances.
 enum class TransferMethod {
-  /// Singularity subtraction (default; field/scattering_source.h): R = R_s + R_r, R_s the exact
+  /// Singularity subtraction (field/scattering_source.h): R = R_s + R_r, R_s the exact
   /// transfer resistance of the water-only tank (field/tank_green.h, evaluated at the electrodes'
   /// true positions), R_r the grid's reading of the field the bodies scatter, driven by the
   /// exact currents of the water-only field through the bodies' faces. Exact in water at any
   /// electrode position; with bodies the error is the grid's error in the scattered field
   /// (measured in docs/field-accuracy.md). Self-resistances: the exact water-only self-resistance
   /// of small spheres (line electrodes in 2D) of the electrodes' radius plus R_r at the pair.
-  /// TransferCalibration has no effect.
+  /// TransferCalibration has no effect. Not the default yet: with electrodes a few mm off a
+  /// hull at 1 cm cells the hull's local response lands on the grid and R_r varies unevenly
+  /// as the hull crosses cells (docs/field-accuracy.md section 8).
   kSplit,
-  /// The plain finite-volume scheme: trilinear source and reading stencils on the grid's
+  /// The plain finite-volume scheme (default): trilinear source and reading stencils on the grid's
   /// potential, the sub-grid radius correction for self-resistances, and the optional
   /// TransferCalibration. Second order in h at fixed sub-cell positions, but its error depends
   /// on where an electrode falls in its cell (docs/field-accuracy.md).
@@ -93,8 +94,8 @@ struct FieldSpec {
   /// Memory budget for the grid arrays [bytes]; 0 = half of the physical memory. A grid whose
   /// estimate (EstimateGridMemoryBytes) exceeds it is refused before anything is allocated.
   double memory_limit_bytes = 0;
-  TransferMethod method = TransferMethod::kSplit;
-  /// kGrid only (obsolete with kSplit, which is exact in the water-only tank).
+  TransferMethod method = TransferMethod::kGrid;
+  /// kGrid only (kSplit is exact in the water-only tank and ignores it).
   TransferCalibration calibration = TransferCalibration::kNone;
   SourceLocation where;  ///< prefix for messages about the spec
 };

@@ -17,6 +17,12 @@ namespace {
 
 using testing::Pair;
 
+FieldSpec Spec() {
+  FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05);
+  spec.method = TransferMethod::kSplit;
+  return spec;
+}
+
 constexpr double kStep = 0.002;  // [m] per step along x
 
 Shape Hull(const std::string& name, const Eigen::Vector3d& c) {
@@ -56,14 +62,14 @@ struct Sweep {
   int within = 0;                           // steps with actual < 1e-3 |R|
 };
 Sweep RunSweep(State (*at)(int), const char* what) {
-  FieldSolver solver(testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05));
+  FieldSolver solver(Spec());
   for (int step : {0, 1}) {
     const State s = at(step);
     solver.Update(s.shapes);
     solver.SolveTransfer(s.emitters, s.receivers);
   }
   // A second solver for the truth, so the predicting one keeps its last solve.
-  FieldSolver truth(testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05));
+  FieldSolver truth(Spec());
   Sweep out;
   std::printf("%s:\n%5s %8s %12s %12s %12s\n", what, "step", "moved", "|R| [ohm]", "actual err",
               "estimate");
@@ -103,7 +109,7 @@ TEST(PredictTransfer, ReportsTheHullCase) {
 }
 
 TEST(PredictTransfer, RefusesALayoutOtherThanTheLastSolve) {
-  FieldSolver solver(testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05));
+  FieldSolver solver(Spec());
   const State s = FreeAt(0);
   solver.Update(s.shapes);
   EXPECT_THROW(solver.PredictTransfer(s.emitters, s.receivers, s.shapes), InputError);

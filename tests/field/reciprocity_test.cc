@@ -36,7 +36,7 @@ std::vector<ElectrodePair> Dipoles() {
           Pair("D", {0.104, 0.021, 0.099}, {0.143, 0.031, 0.094})};
 }
 
-FieldSpec Spec(TransferMethod method = TransferMethod::kSplit) {
+FieldSpec Spec(TransferMethod method = TransferMethod::kGrid) {
   FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, 0.05);
   spec.method = method;
   return spec;
@@ -83,6 +83,7 @@ TEST(Reciprocity, HoldsIn2D) {
 TEST(Reciprocity, HoldsToTheScatteredFieldsErrorWithSingularitySubtraction) {
   for (bool two_d : {false, true}) {
     FieldSpec spec = testing::TankSpec({0.3, 0.16, 0.12}, 0.01, two_d ? 0.5 : 0.05, two_d);
+    spec.method = TransferMethod::kSplit;
     FieldSolver solver(spec);
     solver.Update(Obstacles());
     const TransferResult t = solver.SolveTransfer(Dipoles(), Dipoles());

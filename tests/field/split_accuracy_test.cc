@@ -1,4 +1,4 @@
-// Accuracy of the default transfer method (singularity subtraction, TransferMethod::kSplit) at
+// Accuracy of the singularity-subtracted transfer method (TransferMethod::kSplit) at
 // arbitrary electrode positions: random sub-cell offsets and orientations, several seeds,
 // against references independent of the solver:
 // - the water-only tank: the Neumann Green's function of the box (cosine series,
@@ -48,8 +48,14 @@ double Kappa(const ElectrodePair& e, const ElectrodePair& r, double exact) {
   return sum / std::abs(exact);
 }
 
-FieldSpec MultigridSpec(const Eigen::Vector3d& tank, double h) {
+FieldSpec SplitSpec(const Eigen::Vector3d& tank, double h) {
   FieldSpec spec = testing::TankSpec(tank, h, kSigma);
+  spec.method = TransferMethod::kSplit;
+  return spec;
+}
+
+FieldSpec MultigridSpec(const Eigen::Vector3d& tank, double h) {
+  FieldSpec spec = SplitSpec(tank, h);
   SolverStrategyOptions o;
   o.kind = SolverKind::kMultigrid;
   spec.solver_factory = MakeSolverFactory(o);
@@ -104,7 +110,7 @@ TEST(SplitAccuracy, WaterOnlyTankIsExactAtAnyElectrodePosition) {
     std::mt19937_64 rng(seed);
     const std::vector<ElectrodePair> d = RandomDipoles(rng, 5);
     for (double h : {0.01}) {
-      FieldSolver solver(testing::TankSpec(kTank, h, kSigma));
+      FieldSolver solver(SplitSpec(kTank, h));
       solver.Update({});
       const TransferResult t = solver.SolveTransfer(d, d);
       for (size_t e = 0; e < d.size(); ++e) {
