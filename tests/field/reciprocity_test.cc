@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "field/field_solver.h"
+#include "field/solver_strategy.h"
 #include "tests/field/internal/field_test_util.h"
 
 namespace shoal::field {
@@ -129,6 +130,40 @@ TEST(Determinism, TransferMatrixIsBitwiseIdenticalForOneAndTwoThreads) {
   }
   omp_set_num_threads(2);
   EXPECT_TRUE(r[0] == r[1]);
+}
+
+TEST(Determinism, SplitTransferMatrixIsBitwiseIdenticalForOneAndTwoThreads) {
+  Eigen::MatrixXd r[2];
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    FieldSolver solver(Spec(TransferMethod::kSplit));
+    solver.Update(Obstacles());
+    r[threads - 1] = solver.SolveTransfer(Dipoles(), Dipoles()).R;
+  }
+  omp_set_num_threads(2);
+  EXPECT_TRUE(r[0] == r[1]);
+}
+
+TEST(SplitSolvers, CholmodAndTheIterativeSolversAgree) {
+  // The scattered part through each LinearSolver at its default tolerance (1e-10): R within
+  // the 1e-6 relative of CHOLMOD's (multigrid measured ~1e-9, PFMG ~1e-8).
+  constexpr double kAgreement = 1e-6;
+  FieldSolver direct(Spec(TransferMethod::kSplit));
+  direct.Update(Obstacles());
+  const Eigen::MatrixXd ref = direct.SolveTransfer(Dipoles(), Dipoles()).R;
+  for (SolverKind kind : {SolverKind::kMultigrid, SolverKind::kPfmg}) {
+    FieldSpec spec = Spec(TransferMethod::kSplit);
+    SolverStrategyOptions o;
+    o.kind = kind;
+    spec.solver_factory = MakeSolverFactory(o);
+    FieldSolver solver(spec);
+    solver.Update(Obstacles());
+    const Eigen::MatrixXd r = solver.SolveTransfer(Dipoles(), Dipoles()).R;
+    for (int i = 0; i < r.rows(); ++i)
+      for (int j = 0; j < r.cols(); ++j) {
+        EXPECT_NEAR(r(i, j) / ref(i, j), 1.0, kAgreement) << static_cast<int>(kind) << " " << i << j;
+      }
+  }
 }
 
 }  // namespace
