@@ -7,12 +7,25 @@
 ///   TransferResult t = solver.SolveTransfer(emitters, receivers);   // R, no full fields
 ///
 /// Transfer resistance R(r, e) [ohm]: the voltage phi(R+) - phi(R-) at receiver pair r per
-/// ampere driven into emitter pair e (in at E+, out at E-). Because sources and readings use
-/// the same trilinear weights, R(r, e) = R(e, r) exactly in the discrete scheme.
+/// ampere driven into emitter pair e (in at E+, out at E-).
 ///
-/// Self-resistance of a driven pair (the pair's own voltage per ampere, for the current
-/// drive and the current mode): the grid value V(E+) - V(E-) plus, per electrode, the
-/// sub-grid correction for its real radius a and its contact resistance Rc:
+/// TransferMethod::kSplit (singularity subtraction, opt-in; docs/field-accuracy.md section 8): R = R_s + R_r. R_s is the exact transfer resistance of the water-only tank at the
+/// electrodes' true positions (field/tank_green.h); R_r is the grid's reading (trilinear
+/// stencils of the receivers) of the field phi_r that the bodies scatter, solved from the
+/// source b of field/scattering_source.h. Exact in water whatever the electrodes' sub-cell
+/// positions; reciprocal to the scattered part's discretisation error (measured). The
+/// self-resistance of a driven pair is the exact water-only value of small spheres (2D: line
+/// electrodes through the sheet) of the electrodes' radius, plus R_r at the pair, plus the
+/// contact resistances. A receiver electrode at the position of an emitter electrode (a pair
+/// that drives and is read) couples through that self term, so R(e, e) = self_R - contacts.
+/// Between full solves, PredictTransfer re-evaluates R_s at new positions and holds R_r, with an
+/// error estimate (its contract below). Warm starts: the iterative solvers start each solve from
+/// the previous phi_r, which changes smoothly as emitters move (b lives on the bodies).
+///
+/// Plain method (TransferMethod::kGrid, the default): sources and readings use the same trilinear weights,
+/// so R(r, e) = R(e, r) exactly in the discrete scheme, and the self-resistance of a driven pair
+/// is the grid value V(E+) - V(E-) plus, per electrode, the sub-grid correction for its real
+/// radius a and its contact resistance Rc:
 ///   3D: Delta = 1 / (4 pi sigma a) - (sum_ij w_i w_j G3(c_i - c_j)) / (sigma h),
 ///   2D: Delta = [ln(h / a) - gamma - 1.5 ln 2] / (2 pi sigma d)
 ///               + (sum_ij w_i w_j D2(c_i - c_j)) / (sigma d),
@@ -38,7 +51,27 @@
 
 namespace shoal::field {
 
-/// What SolveTransfer adds to the grid's transfer resistances.
+/// How SolveTransfer computes transfer resistances.
+enum class TransferMethod {
+  /// Singularity subtraction (field/scattering_source.h): R = R_s + R_r, R_s the exact
+  /// transfer resistance of the water-only tank (field/tank_green.h, evaluated at the electrodes'
+  /// true positions), R_r the grid's reading of the field the bodies scatter, driven by the
+  /// exact currents of the water-only field through the bodies' faces. Exact in water at any
+  /// electrode position; with bodies the error is the grid's error in the scattered field
+  /// (measured in docs/field-accuracy.md). Self-resistances: the exact water-only self-resistance
+  /// of small spheres (line electrodes in 2D) of the electrodes' radius plus R_r at the pair.
+  /// TransferCalibration has no effect. Not the default yet: with electrodes a few mm off a
+  /// hull at 1 cm cells the hull's local response lands on the grid and R_r varies unevenly
+  /// as the hull crosses cells (docs/field-accuracy.md section 8).
+  kSplit,
+  /// The plain finite-volume scheme (default): trilinear source and reading stencils on the grid's
+  /// potential, the sub-grid radius correction for self-resistances, and the optional
+  /// TransferCalibration. Second order in h at fixed sub-cell positions, but its error depends
+  /// on where an electrode falls in its cell (docs/field-accuracy.md).
+  kGrid,
+};
+
+/// What SolveTransfer adds to the grid's transfer resistances (TransferMethod::kGrid only).
 enum class TransferCalibration {
   /// The grid's R as solved (second-order error, amplified in pairs whose R is a small
   /// difference of large couplings: tests/field/tank_exact_test.cc).
@@ -61,6 +94,8 @@ struct FieldSpec {
   /// Memory budget for the grid arrays [bytes]; 0 = half of the physical memory. A grid whose
   /// estimate (EstimateGridMemoryBytes) exceeds it is refused before anything is allocated.
   double memory_limit_bytes = 0;
+  TransferMethod method = TransferMethod::kGrid;
+  /// kGrid only (kSplit is exact in the water-only tank and ignores it).
   TransferCalibration calibration = TransferCalibration::kNone;
   SourceLocation where;  ///< prefix for messages about the spec
 };
@@ -92,9 +127,28 @@ struct TransferResult {
   /// Per emitter: V(E+) - V(E-) per ampere including the sub-grid and contact corrections
   /// (and the calibration's, if on).
   Eigen::VectorXd self_R;
-  /// Per emitter: the grid value V(E+) - V(E-) per ampere, uncorrected.
+  /// Per emitter, the grid's share of self_R: kGrid: the grid value V(E+) - V(E-) per ampere,
+  /// uncorrected; kSplit: the scattered part R_r at the pair (0 in water only).
   Eigen::VectorXd self_R_grid;
+  /// receivers x emitters [ohm]: kSplit: the scattered part R_r of R (what the grid solved; R -
+  /// R_r is the exact water-only value); kGrid: R itself.
+  Eigen::MatrixXd R_scattered;
   SolverStats stats;  ///< the linear solver's counters after this solve
+};
+
+/// SolveTransfer's R at the current electrode positions between full solves (kSplit):
+/// PredictTransfer.
+struct TransferPrediction {
+  /// receivers x emitters [ohm]: the exact water-only part at the given positions plus the
+  /// scattered part R_r of the last SolveTransfer (held).
+  Eigen::MatrixXd R;
+  Eigen::VectorXd self_R;  ///< per emitter [ohm], likewise (contact resistances included)
+  /// Estimated |R - R_solve| [ohm] per entry, R_solve what SolveTransfer would give now (see
+  /// PredictTransfer); same shape as R.
+  Eigen::MatrixXd R_error;
+  Eigen::VectorXd self_R_error;  ///< the same for self_R
+  /// [m] largest displacement of an electrode or shape since the last solve.
+  double motion = 0;
 };
 
 class FieldSolver {
@@ -111,16 +165,38 @@ class FieldSolver {
   /// changed cells. Throws InputError for an invalid shape, NumericalError if the solver fails.
   int Update(const std::vector<Shape>& shapes);
 
-  /// Transfer resistances between every emitter and every receiver pair, and the emitters'
-  /// self-resistances, from LinearSolver::SolveBilinear with one source per emitter pair and
-  /// one reading per receiver pair and per emitter pair (CHOLMOD: sparse forward solves, no
-  /// full potential; PFMG: one multi-RHS solve warm-started from the previous call's
-  /// potentials, read). Adds the calibration if spec.calibration asks for it. Requires
-  /// Update().
+  /// The full solve: transfer resistances between every emitter and every receiver pair, and
+  /// the emitters' self-resistances, from LinearSolver::SolveBilinear with one source per
+  /// emitter pair (kSplit: the bodies' scattering source; kGrid: the electrode stencils) and one
+  /// reading per receiver pair and per emitter pair (CHOLMOD: sparse forward solves, no full
+  /// potential; iterative solvers: one multi-RHS solve warm-started from the previous call's
+  /// potentials, read). kSplit: without bodies nothing is solved. kGrid: adds the calibration if
+  /// spec.calibration asks for it. Requires Update(). Results are bitwise the same for any
+  /// thread count.
   /// Throws InputError if an electrode is outside the water, inside an insulator or in a
   /// sealed-off pocket (naming it), NumericalError if the solve fails.
   TransferResult SolveTransfer(const std::vector<ElectrodePair>& emitters,
                                const std::vector<ElectrodePair>& receivers);
+
+  /// Cheap R between full solves (TransferMethod::kSplit only). Contract:
+  /// - Requires a previous SolveTransfer with the same numbers of emitters and receivers, in
+  ///   the same order (pairs matched by index), and `shapes` with as many shapes as the map of
+  ///   that solve (InputError otherwise). Does not call the linear solver, rasterise or change
+  ///   any state; cost: the exact water-only part (an Ewald evaluation per electrode coupling,
+  ///   ~3 us each).
+  /// - R = R_s(current positions) + R_r(last solve): the water-only part is exact at the given
+  ///   positions, the part the bodies scatter is held.
+  /// - R_error estimates |R - R_solve| by the change of R_r between the last two solves with
+  ///   this layout, scaled by the motion since the last solve over the motion between them
+  ///   (motion: the largest displacement of an electrode or a shape point, rotations as angle x
+  ///   bounding half-diagonal). Without such a pair of solves it is |R_r| x motion / h (R_r
+  ///   assumed to change by its own size per cell of motion). It is an estimate for steady
+  ///   motion, not a bound: measured against full solves in tests/field/prediction_test.cc.
+  /// The engine re-solves when R_error, carried through its gain chain, exceeds its tolerance
+  /// (issue 12: 1e-3 of the largest gain into a receiver).
+  TransferPrediction PredictTransfer(const std::vector<ElectrodePair>& emitters,
+                                     const std::vector<ElectrodePair>& receivers,
+                                     const std::vector<Shape>& shapes) const;
 
   /// Fields of the superposed drive: currents[e] amperes through emitters[e].
   CellFields ComputeFields(const std::vector<ElectrodePair>& emitters,
@@ -149,6 +225,18 @@ class FieldSolver {
   const SolverStats& solver_stats() const;
 
  private:
+  // The exact water-only transfer and self-resistances (kSplit; contact resistances included).
+  void WaterTransfer(const std::vector<ElectrodePair>& emitters,
+                     const std::vector<ElectrodePair>& receivers,
+                     Eigen::MatrixXd* R,
+                     Eigen::VectorXd* self) const;
+  TransferResult SolveTransferSplit(const std::vector<ElectrodePair>& emitters,
+                                    const std::vector<ElectrodePair>& receivers,
+                                    const std::vector<CellStencil>& ep,
+                                    const std::vector<CellStencil>& em,
+                                    const std::vector<CellStencil>& rp,
+                                    const std::vector<CellStencil>& rm);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
