@@ -13,6 +13,17 @@ add_library(shoal_oscillators
   map.cc
   mirror_detector.cc
   network.cc
+  perception/beat_analyzer.cc
+  perception/change_detector.cc
+  perception/coupling_estimator.cc
+  perception/device_perception.cc
+  perception/internal/fft.cc
+  perception/neighbour_count.cc
+  perception/period_two_tracker.cc
+  perception/ratio_estimator.cc
+  perception/receiver_replica.cc
+  perception/self_path.cc
+  perception/sync_orbit.cc
   period.cc
   random_gains.cc
   ratio.cc

@@ -16,3 +16,24 @@ shoal_add_test(oscillators_test
     sync_test.cc
     validation_test.cc
   LIBS shoal_oscillators)
+
+# The perception estimators (oscillators/perception/). The suites that need the receiver
+# chain and the self-calibration link shoal_engine through the testbed
+# (perception/testbed.h).
+add_library(shoal_perception_testbed STATIC perception/scenario.cc perception/testbed.cc)
+target_include_directories(shoal_perception_testbed PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shoal_perception_testbed PUBLIC shoal_engine shoal_oscillators)
+
+shoal_add_test(oscillators_perception_test
+  SOURCES
+    perception/coupling_estimator_test.cc
+    perception/period_two_tracker_test.cc
+    perception/ratio_estimator_test.cc
+    perception/receiver_replica_test.cc
+    perception/self_path_test.cc
+    perception/sync_orbit_test.cc
+  LIBS shoal_perception_testbed)
+
+# The accuracy study behind docs/perception.md (every table there comes from it).
+add_executable(perception_study perception/perception_study.cc)
+target_link_libraries(perception_study PRIVATE shoal_perception_testbed)
