@@ -18,25 +18,32 @@
 /// Every `analysis_every` envelope samples the last `window` samples (a ring buffer) are
 /// analysed: mean removed (-> L), Hann window, FFT zero-padded x`zero_pad`, and lines are
 /// taken greedily (CLEAN): the strongest peak above the noise threshold is refined by
-/// parabolic interpolation, its fundamental fitted by least squares in the time domain, and
-/// the whole ideal square wave (odd harmonics A/k up to `harmonics`) subtracted before the
-/// next peak is sought. The threshold is set for a false-alarm probability `false_alarm` per
+/// parabolic interpolation and a least-squares fundamental, then the partner's envelope
+/// template (the square wave times the high-pass droop over each slip, block-averaged tick
+/// by tick, for a faster and for a slower partner) is fitted in frequency, phase and D
+/// (coordinate search on the explained energy), and subtracted with all its harmonics before
+/// the next peak is sought. The better of the two droop directions gives the sign of the
+/// offset; a line weaker than min_relative of the strongest is not taken. The threshold is set for a false-alarm probability `false_alarm` per
 /// analysis over all bins: the periodogram of Gaussian noise is exponential per bin, its
 /// median is ln 2 times its mean, so threshold = median / ln 2 x ln(bins / false_alarm).
-/// A line at frequency nu gives offset |f_j - f_i| = 2 nu and gain g_ij = (pi/4) A / (d r).
+/// A line at frequency nu gives offset |f_j - f_i| = 2 nu and gain |g_ij| = D / (d r) (the sign
+/// of g_ij is not observable: the square wave's phase is arbitrary).
 ///
 /// Resolvable: offsets from 2 min_cycles / (window x block x period) up to 0.9 / (block x
 /// period) (envelope Nyquist); lines closer than ~2 bins merge; two partners with the same
 /// |offset| (e.g. +0.2 Hz and -0.2 Hz) give one line. k2 != 0 breaks the model (the
 /// partners then perturb the own orbit).
-/// Cost per tick: ~6 flops; per analysis O(P log P) with P = window x zero_pad (~0.3 Mflop for
-/// P = 2048, at most max_lines + 1 FFTs); memory: window doubles (4 KB for 512) + P complex
-/// scratch in the workspace.
+/// Cost per tick: ~6 flops; per analysis at most max_lines + 1 FFTs of P = window x zero_pad
+/// points (~0.3 Mflop each for P = 2048), <= 2 x 200 x 4 template evaluations of O(window)
+/// per line and a max_lines-square least-squares solve; state: the window ring (4 KB for
+/// 512 doubles); workspace: P complex + (max_lines + 6) x window doubles.
 
 #include <complex>
 #include <cstdint>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "oscillators/perception/device_tick.h"
 #include "oscillators/perception/receiver_replica.h"
@@ -51,8 +58,10 @@ struct BeatAnalyzerSpec {
   int zero_pad = 4;            ///< FFT length = window x zero_pad (power of two, >= 1)
   int analysis_every = 64;     ///< envelope samples between analyses (>= 1)
   int max_lines = 8;           ///< lines reported at most (>= 1)
-  int harmonics = 9;           ///< highest odd harmonic subtracted per line (>= 1)
   double false_alarm = 1e-3;   ///< probability of a noise line per analysis, in (0, 1)
+  /// A line weaker than this fraction of the strongest is not taken: the fitted template
+  /// leaves ~1% of a line (model error) that noise alone would not explain (dynamic range).
+  double min_relative = 0.02;
   /// Lowest line frequency = min_cycles / (window duration): that many cycles of the
   /// envelope square wave in the window (> 0).
   double min_cycles = 1.5;
@@ -71,8 +80,12 @@ class BeatAnalyzerModel {
   double envelope_interval() const { return envelope_interval_; }
   /// Mean high-pass response of a partner over its slip (per unit emission amplitude).
   double mean_response() const { return mean_response_; }
+  /// Response at lag u x period (u in [0, 1]) over the mean response (linear in a table).
+  double Droop(double u) const;
 
  private:
+  static constexpr int kDroopPoints = 64;
+  std::vector<double> droop_;
   BeatAnalyzerSpec spec_;
   ReceiverReplicaModel receiver_;
   double envelope_interval_ = 0.0;
@@ -84,7 +97,9 @@ struct BeatLine {
   double frequency = 0.0;   ///< of the envelope square wave [Hz]
   double offset = 0.0;      ///< |f_j - f_i| = 2 x frequency [Hz]
   double amplitude = 0.0;   ///< fundamental amplitude A of the envelope [map units]
-  double gain = 0.0;        ///< g_ij = (pi/4) A / (d r) [map units per map unit]
+  double square_amplitude = 0.0;  ///< D [map units]
+  bool faster = true;       ///< the partner's clock is faster (from the droop's direction)
+  double gain = 0.0;        ///< |g_ij| = D / (d r) [map units per map unit]
 };
 
 /// State: the parity, the block, the ring buffer and the last analysis.
@@ -107,7 +122,8 @@ struct BeatAnalyzerState {
 /// Scratch of the analysis (FFT buffer), sized for the model.
 struct BeatAnalyzerWorkspace {
   std::vector<std::complex<double>> fft;
-  std::vector<double> residual, power, band;
+  std::vector<double> residual, power, band, tmpl, centred, template_mean;
+  Eigen::MatrixXd templates;  ///< window x max_lines centred line templates
   explicit BeatAnalyzerWorkspace(const BeatAnalyzerModel& model);
 };
 

@@ -26,6 +26,8 @@ target_link_libraries(shoal_perception_testbed PUBLIC shoal_engine shoal_oscilla
 
 shoal_add_test(oscillators_perception_test
   SOURCES
+    perception/beat_analyzer_test.cc
+    perception/change_detector_test.cc
     perception/coupling_estimator_test.cc
     perception/period_two_tracker_test.cc
     perception/ratio_estimator_test.cc
