@@ -17,6 +17,7 @@ add_library(shoal_oscillators
   perception/change_detector.cc
   perception/coupling_estimator.cc
   perception/device_perception.cc
+  perception/impedance_monitor.cc
   perception/internal/fft.cc
   perception/neighbour_count.cc
   perception/period_two_tracker.cc

@@ -29,6 +29,7 @@ PartnerTiming ParsePartnerTiming(std::string_view name) {
 void CouplingEstimatorSpec::Validate(std::string_view where) const {
   receiver.Validate(std::string(where) + ".receiver");
   osc::internal::CheckFinite(where, "self_gain", self_gain);
+  osc::internal::CheckNonNegative(where, "self_gain_std_error", self_gain_std_error);
   if (partner_timing == PartnerTiming::kGivenLag &&
       !(partner_lag >= 0.0 && partner_lag < receiver.period)) {
     osc::internal::Fail(where, "partner_lag", std::to_string(partner_lag),
@@ -103,7 +104,10 @@ CouplingEstimate ReadCouplingEstimator(const CouplingEstimatorModel& model,
   e.coupling_sum = (e.total_gain - model.spec().self_gain) / kappa;
   // Var(T) = sigma^2 sum w^2 (u - u_bar)^2 / (sum w (u - u_bar)^2)^2, with (u - u_bar)^2
   // ~ constant (period two): sigma^2 (s1sq / s1) / cuu.
-  e.std_error = std::sqrt(sigma2 * (s.s1sq / s.s1) / cuu) / std::abs(kappa);
+  const double fit = std::sqrt(sigma2 * (s.s1sq / s.s1) / cuu);
+  const double cal = model.spec().self_gain_std_error;
+  e.fit_std_error = fit / std::abs(kappa);
+  e.std_error = std::sqrt(fit * fit + cal * cal) / std::abs(kappa);
   e.valid = std::isfinite(e.coupling_sum) && std::isfinite(e.std_error);
   return e;
 }

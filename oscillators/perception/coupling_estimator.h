@@ -16,7 +16,8 @@
 /// (kUniform: unknown clock phases), or PartnerLagFactor(lag) (kGivenLag).
 ///
 /// The least-squares fit of T is unbiased and efficient under the model: its variance equals
-/// the Cramer-Rao bound sigma^2 / sum w (u - u_bar)^2 (weighted), reported as std_error.
+/// the Cramer-Rao bound sigma^2 / sum w (u - u_bar)^2 (weighted); with the calibration's
+/// uncertainty of g_ii (48 samples against the fit's ~2 horizon) it is reported as std_error.
 /// Departures from the model (partners in anti-phase, unequal amplitudes, other lags) bias G;
 /// docs/perception.md measures them.
 ///
@@ -41,6 +42,9 @@ struct CouplingEstimatorSpec {
   ReceiverReplicaSpec receiver;
   /// g_ii [map units per map unit], from SelfPathFromSignK1 / SelfPathFromSingleK1; finite.
   double self_gain = 0.0;
+  /// se(g_ii) from the calibration (SelfPath::self_gain_std_error), >= 0: it enters
+  /// std_error, since G = (T - g_ii)/kappa inherits it.
+  double self_gain_std_error = 0.0;
   PartnerTiming partner_timing = PartnerTiming::kAligned;
   double partner_lag = 0.0;   ///< kGivenLag: time from a partner's tick to the own read [s]
   double horizon = 256.0;     ///< memory of the fit [ticks], >= 4
@@ -91,7 +95,10 @@ struct CouplingEstimate {
   double total_gain = 0.0;    ///< T [map units per map unit]
   double offset = 0.0;        ///< b [map units]
   double coupling_sum = 0.0;  ///< G_i
-  double std_error = 0.0;     ///< of G_i, from the residual scatter (Cramer-Rao under the model)
+  /// of G_i: sqrt(fit^2 + calibration^2) / kappa, the fit's from the residual scatter
+  /// (Cramer-Rao under the model), the calibration's from self_gain_std_error.
+  double std_error = 0.0;
+  double fit_std_error = 0.0; ///< the fit's part alone [of G_i]
   double residual_rms = 0.0;  ///< sigma of eps [map units]
   double excitation = 0.0;    ///< weighted standard deviation of u [map units]
 };

@@ -16,6 +16,7 @@ void DevicePerceptionSpec::Validate(std::string_view where) const {
   osc::internal::CheckFinite(where, "k1_positive", k1_positive);
   osc::internal::CheckFinite(where, "k1_negative", k1_negative);
   osc::internal::CheckFinite(where, "known_offset", known_offset);
+  osc::internal::CheckNonNegative(where, "calibration_residual_rms", calibration_residual_rms);
   osc::internal::CheckFinite(where, "gain_per_neighbour", gain_per_neighbour);
   osc::internal::CheckNonNegative(where, "gain_spread", gain_spread);
   ratio_tracker.Validate(w + ".ratio_tracker");
@@ -28,8 +29,9 @@ SelfPath RecoverSelfPath(const DevicePerceptionSpec& s) {
   SelfCalibrationReplay replay = s.calibration;
   replay.receiver = s.receiver;
   replay.alpha = s.alpha;
-  return s.single_k1 ? SelfPathFromSingleK1(replay, s.k1_positive, s.known_offset)
-                     : SelfPathFromSignK1(replay, s.k1_positive, s.k1_negative);
+  return s.single_k1
+             ? SelfPathFromSingleK1(replay, s.k1_positive, s.known_offset, s.calibration_residual_rms)
+             : SelfPathFromSignK1(replay, s.k1_positive, s.k1_negative, s.calibration_residual_rms);
 }
 BeatAnalyzerSpec BeatSpecFor(const DevicePerceptionSpec& s) {
   BeatAnalyzerSpec b = s.beat;
@@ -43,6 +45,7 @@ CouplingEstimatorSpec DevicePerceptionModel::CouplingSpecFor(const DevicePercept
   CouplingEstimatorSpec c = spec.coupling;
   c.receiver = spec.receiver;
   c.self_gain = p.self_gain;
+  c.self_gain_std_error = p.self_gain_std_error;
   return c;
 }
 

@@ -48,6 +48,8 @@ struct DevicePerceptionSpec {
   SelfCalibrationReplay calibration;
   /// The fitted k1 per sign (before any k1_offset), from the self-calibration.
   double k1_positive = 0.0, k1_negative = 0.0;
+  /// rms of xi^w - k1 xi^o in the calibration (engine SelfCalibrationResult::residual_rms).
+  double calibration_residual_rms = 0.0;
   /// A single k1 was fitted (k1_positive holds it): the offset must then be given.
   bool single_k1 = false;
   double known_offset = 0.0;  ///< [map units], single_k1 only

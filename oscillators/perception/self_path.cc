@@ -65,7 +65,7 @@ ReplaySums Replay(const SelfCalibrationReplay& r, bool positive_path) {
   return s;
 }
 
-SelfPath SolveSign(const ReplaySums& s, double k1_positive, double k1_negative) {
+SelfPath SolveSign(const ReplaySums& s, double k1_positive, double k1_negative, double sigma) {
   if (s.pos.count == 0 || s.neg.count == 0) {
     throw InputError("self_path: the replayed calibration orbit has " + std::to_string(s.pos.count) +
                      " positive and " + std::to_string(s.neg.count) +
@@ -82,24 +82,29 @@ SelfPath SolveSign(const ReplaySums& s, double k1_positive, double k1_negative) 
   SelfPath p;
   p.self_gain = (k1_positive * bn - k1_negative * bp) / det;
   p.offset = (ap * k1_negative - an * k1_positive) / det;
+  const double var_p = sigma * sigma / s.pos.ee, var_n = sigma * sigma / s.neg.ee;
+  p.self_gain_std_error = std::sqrt(bn * bn * var_p + bp * bp * var_n) / std::abs(det);
   return p;
 }
 
 }  // namespace
 
 SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay, double k1_positive,
-                            double k1_negative) {
+                            double k1_negative, double residual_rms) {
   osc::internal::CheckFinite("self_path", "k1_positive", k1_positive);
   osc::internal::CheckFinite("self_path", "k1_negative", k1_negative);
-  SelfPath p = SolveSign(Replay(replay, true), k1_positive, k1_negative);
+  osc::internal::CheckNonNegative("self_path", "residual_rms", residual_rms);
+  SelfPath p = SolveSign(Replay(replay, true), k1_positive, k1_negative, residual_rms);
   // A negative own path flips the amplifier's sign convention: solve again with it.
-  if (p.self_gain < 0) p = SolveSign(Replay(replay, false), k1_positive, k1_negative);
+  if (p.self_gain < 0) p = SolveSign(Replay(replay, false), k1_positive, k1_negative, residual_rms);
   return p;
 }
 
-SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, double offset) {
+SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, double offset,
+                              double residual_rms) {
   osc::internal::CheckFinite("self_path", "k1", k1);
   osc::internal::CheckFinite("self_path", "offset", offset);
+  osc::internal::CheckNonNegative("self_path", "residual_rms", residual_rms);
   for (bool positive : {true, false}) {
     const ReplaySums s = Replay(replay, positive);
     if (s.all.count == 0 || s.all.eu == 0.0) {
@@ -107,7 +112,9 @@ SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, do
     }
     // k1 = g sum(e u)/sum(e^2) + b sum(e)/sum(e^2).
     const double g = (k1 * s.all.ee - offset * s.all.e) / s.all.eu;
-    if ((g >= 0) == positive) return {g, offset};
+    // var(k1) = sigma^2 / sum(e^2); g = (k1 sum e^2 - b sum e) / sum(e u).
+    const double se = residual_rms / std::sqrt(s.all.ee) * s.all.ee / std::abs(s.all.eu);
+    if ((g >= 0) == positive) return {g, offset, se};
   }
   throw NumericalError("self_path: no self gain consistent with its own sign for k1 = " +
                        std::to_string(k1));

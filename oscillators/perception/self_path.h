@@ -33,19 +33,24 @@ struct SelfCalibrationReplay {
   void Validate(std::string_view where = "self_calibration_replay") const;
 };
 
-/// g_ii and b [map units].
+/// g_ii and b [map units], with the standard error the calibration noise leaves in them.
 struct SelfPath {
   double self_gain = 0.0;
   double offset = 0.0;
+  /// se(g_ii) from the calibration's residual rms sigma_c: var(k1_+-) = sigma_c^2 /
+  /// sum_+-(e^2), propagated through the 2 x 2 inversion (0 when sigma_c = 0).
+  double self_gain_std_error = 0.0;
 };
 
-/// From the sign-dependent k1 (k1 for e >= 0... fitted over e > 0, and over e < 0). Throws
+/// From the sign-dependent k1 fitted over e > 0 and over e < 0, and the calibration's
+/// residual rms (engine SelfCalibrationResult::residual_rms; 0: no error estimate). Throws
 /// InputError if the replayed orbit has no positive or no negative emission, NumericalError
 /// if the two equations are (near) dependent.
 SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay, double k1_positive,
-                            double k1_negative);
+                            double k1_negative, double residual_rms = 0.0);
 
 /// From a single k1 fitted over all non-zero emissions, with the offset b known.
-SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, double offset);
+SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, double offset,
+                              double residual_rms = 0.0);
 
 }  // namespace shoal::osc::perception

@@ -20,7 +20,8 @@ shoal_add_test(oscillators_test
 # The perception estimators (oscillators/perception/). The suites that need the receiver
 # chain and the self-calibration link shoal_engine through the testbed
 # (perception/testbed.h).
-add_library(shoal_perception_testbed STATIC perception/scenario.cc perception/testbed.cc)
+add_library(shoal_perception_testbed STATIC
+  perception/current_bed.cc perception/scenario.cc perception/testbed.cc)
 target_include_directories(shoal_perception_testbed PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shoal_perception_testbed PUBLIC shoal_engine shoal_oscillators)
 

@@ -34,9 +34,13 @@ double GroupOutcome::max_error_ratio() const {
 
 Eigen::MatrixXd ScenarioGains(const GroupScenario& s) {
   const int columns = s.columns > 0 ? s.columns : static_cast<int>(std::ceil(std::sqrt(s.m)));
-  Eigen::MatrixXd g = DipoleSheetGains(GridPositions(s.m, columns, s.spacing), s.self_gain,
-                                       s.g_near, s.r_near);
-  if (s.equal_row_sums && s.m > 1) {
+  Eigen::MatrixXd g = DipoleSheetGains(GridPositions(s.m, columns, s.spacing, s.row_spacing),
+                                       s.self_gain, s.g_near, s.r_near);
+  if (s.uniform_gain != 0.0) {
+    for (int i = 0; i < s.m; ++i) {
+      for (int j = 0; j < s.m; ++j) g(i, j) = i == j ? s.self_gain : s.uniform_gain;
+    }
+  } else if (s.equal_row_sums && s.m > 1) {
     // Same partners' sum for every device: shift each row's off-diagonal entries equally.
     double mean = 0;
     for (int i = 0; i < s.m; ++i) mean += g.row(i).sum() - g(i, i);
@@ -56,7 +60,8 @@ TestbedSpec ScenarioSpec(const GroupScenario& s) {
   Rng rng(StreamSeed(s.seed, {7}));
   for (int i = 0; i < s.m; ++i) {
     TestbedDevice d = s.ideal_chain ? IdealDevice(s.k2) : DefaultDevice(s.k2);
-    if (!s.ideal_chain) d.noise_sigma = s.noise;
+    if (!s.ideal_chain || s.ideal_chain_noise) d.noise_sigma = s.noise;
+    if (s.ideal_adc) d.hw.receiver.adc_bits = 0;
     d.start_time = rng.Uniform(0.0, 1.0) * s.phase_spread * d.period;
     d.x0 = 0.1 - rng.Uniform(0.0, 1.0) * s.x0_spread;
     spec.devices.push_back(d);
@@ -70,16 +75,20 @@ CouplingEstimatorSpec EstimatorFor(const Testbed& tb, int i, osc::perception::Pa
                                    double horizon) {
   CouplingEstimatorSpec es;
   es.receiver = tb.ReplicaSpec(i);
-  es.self_gain = osc::perception::SelfPathFromSignK1(tb.Replay(i), tb.calibration(i).k1_positive,
-                                                     tb.calibration(i).k1_negative)
-                     .self_gain;
+  const osc::perception::SelfPath p = osc::perception::SelfPathFromSignK1(
+      tb.Replay(i), tb.calibration(i).k1_positive, tb.calibration(i).k1_negative,
+      tb.calibration(i).residual_rms);
+  es.self_gain = p.self_gain;
+  es.self_gain_std_error = p.self_gain_std_error;
   es.partner_timing = timing;
   es.horizon = horizon;
   return es;
 }
 
 GroupOutcome RunGroup(const GroupScenario& s) {
-  Testbed tb(ScenarioSpec(s));
+  const TestbedSpec spec = ScenarioSpec(s);
+  const Eigen::MatrixXd& tb_gains = spec.g;
+  Testbed tb(spec);
   const int m = tb.num_devices();
   std::vector<CouplingEstimatorModel> models;
   std::vector<CouplingEstimatorState> states(m);
@@ -104,7 +113,12 @@ GroupOutcome RunGroup(const GroupScenario& s) {
     const CouplingEstimate e = ReadCouplingEstimator(models[i], states[i]);
     const RatioEstimate r = osc::perception::ReadRatioEstimator(ratio_specs[i], ratio_states[i]);
     const double scale = std::abs(t.coupling_sum);
-    if (count[i] == 0) d.mean_rel_error = d.mean_rel_error_ratio = 0.0;
+    if (count[i] == 0) {
+      d.mean_rel_error = d.mean_rel_error_ratio = 0.0;
+      d.abs_scale = 0.0;
+      for (int j = 0; j < m; ++j) d.abs_scale += j == i ? 0.0 : std::abs(tb_gains(i, j));
+    }
+    d.mean_abs_error += e.valid ? std::abs(e.coupling_sum - t.coupling_sum) : d.abs_scale;
     d.mean_rel_error += e.valid ? std::abs(e.coupling_sum - t.coupling_sum) / scale : 1.0;
     d.mean_rel_error_ratio += r.valid ? std::abs(r.coupling_sum - t.coupling_sum) / scale : 1.0;
     d.ratio_valid += r.valid ? 1.0 : 0.0;
@@ -112,6 +126,8 @@ GroupOutcome RunGroup(const GroupScenario& s) {
     d.truth = t.coupling_sum;
     d.final_estimate = e.coupling_sum;
     d.final_std_error = e.std_error;
+    d.final_fit_std_error = e.fit_std_error;
+    d.valid_at_end = e.valid;
     d.final_ratio_estimate = r.coupling_sum;
     prev_x[i] = last_x[i];
     last_x[i] = t.sample.x;
@@ -121,6 +137,7 @@ GroupOutcome RunGroup(const GroupScenario& s) {
     if (count[i] == 0) continue;
     out.devices[i].mean_rel_error /= count[i];
     out.devices[i].mean_rel_error_ratio /= count[i];
+    out.devices[i].mean_abs_error /= count[i];
     out.devices[i].ratio_valid /= count[i];
   }
   return out;

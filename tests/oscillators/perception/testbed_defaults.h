@@ -58,13 +58,16 @@ inline Eigen::MatrixXd DipoleSheetGains(const std::vector<Eigen::Vector2d>& p, d
   return g;
 }
 
-/// m positions on a grid of `columns` columns with spacing `spacing` [m], centred.
-inline std::vector<Eigen::Vector2d> GridPositions(int m, int columns, double spacing) {
+/// m positions on a grid of `columns` columns, `spacing` apart along x and `row_spacing`
+/// (default: the same) along y [m], centred.
+inline std::vector<Eigen::Vector2d> GridPositions(int m, int columns, double spacing,
+                                                  double row_spacing = 0.0) {
+  if (row_spacing <= 0.0) row_spacing = spacing;
   std::vector<Eigen::Vector2d> p;
   const int rows = (m + columns - 1) / columns;
   for (int k = 0; k < m; ++k) {
     p.emplace_back((k % columns - 0.5 * (columns - 1)) * spacing,
-                   (k / columns - 0.5 * (rows - 1)) * spacing);
+                   (k / columns - 0.5 * (rows - 1)) * row_spacing);
   }
   return p;
 }
