@@ -30,6 +30,9 @@ shoal_add_test(oscillators_perception_test
     perception/beat_analyzer_test.cc
     perception/change_detector_test.cc
     perception/coupling_estimator_test.cc
+    perception/device_perception_test.cc
+    perception/impedance_monitor_test.cc
+    perception/neighbour_count_test.cc
     perception/period_two_tracker_test.cc
     perception/ratio_estimator_test.cc
     perception/receiver_replica_test.cc
@@ -40,3 +43,7 @@ shoal_add_test(oscillators_perception_test
 # The accuracy study behind docs/perception.md (every table there comes from it).
 add_executable(perception_study perception/perception_study.cc)
 target_link_libraries(perception_study PRIVATE shoal_perception_testbed)
+# Its reduced run is part of the suite (every section runs; a few seconds).
+add_test(NAME PerceptionStudy.QuickRunCompletes COMMAND perception_study --quick)
+set_tests_properties(PerceptionStudy.QuickRunCompletes PROPERTIES
+  ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;OMP_NUM_THREADS=2;OPENBLAS_NUM_THREADS=1" TIMEOUT 300)

@@ -83,6 +83,8 @@ std::vector<double> FirstAlarms(testbed::TestbedSpec spec, const ChangeDetectorS
 
 TEST(ChangeDetector, OnePercentStepOfTheOwnPathIsFoundWithinFiftyTicks) {
   testbed::GroupScenario s;
+  s.k2 = 0.2;
+  s.uniform_gain = 0.01;  // equal rows: the re-learnt T is unbiased (docs/perception.md)
   for (uint64_t seed : {1u, 2u, 3u}) {
     s.seed = seed;
     testbed::TestbedSpec spec = testbed::ScenarioSpec(s);
@@ -107,6 +109,7 @@ TEST(ChangeDetector, OnePercentStepOfTheOwnPathIsFoundWithinFiftyTicks) {
 
 TEST(ChangeDetector, NoAlarmInAStaticGroup) {
   testbed::GroupScenario s;
+  s.k2 = 0.2;
   ChangeDetectorSpec cd;
   cd.relative_shift = 0.005;
   cd.false_alarm_interval = 1e5;  // 6 devices x 2000 ticks = 0.12 expected false alarms
