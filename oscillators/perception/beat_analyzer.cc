@@ -1,10 +1,10 @@
 #include "oscillators/perception/beat_analyzer.h"
 
-#include <algorithm>
-#include <cmath>
+#include <fmt/format.h>
 
 #include <Eigen/Cholesky>
-#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
 
 #include "oscillators/internal/validate.h"
 #include "oscillators/perception/internal/fft.h"
@@ -24,7 +24,8 @@ void BeatAnalyzerSpec::Validate(std::string_view where) const {
     osc::internal::Fail(where, "window", fmt::format("{}", window), "a power of two >= 32");
   }
   if (!PowerOfTwo(zero_pad) || zero_pad > 64) {
-    osc::internal::Fail(where, "zero_pad", fmt::format("{}", zero_pad), "a power of two in [1, 64]");
+    osc::internal::Fail(where, "zero_pad", fmt::format("{}", zero_pad),
+                        "a power of two in [1, 64]");
   }
   osc::internal::CheckIntRange(where, "analysis_every", analysis_every, 1, 1000000000);
   osc::internal::CheckIntRange(where, "max_lines", max_lines, 1, 1000);
@@ -39,7 +40,8 @@ void BeatAnalyzerSpec::Validate(std::string_view where) const {
 BeatAnalyzerModel::BeatAnalyzerModel(const BeatAnalyzerSpec& spec)
     : spec_(spec), receiver_((spec.Validate(), spec.receiver)) {
   envelope_interval_ = spec_.block * spec_.receiver.period;
-  mean_response_ = UniformLagFactor(receiver_) * PeriodTwoResponse(receiver_, spec_.receiver.read_delay);
+  mean_response_ =
+      UniformLagFactor(receiver_) * PeriodTwoResponse(receiver_, spec_.receiver.read_delay);
   // Droop over a slip: the response at lag u T relative to its mean, tabulated.
   droop_.resize(kDroopPoints + 1);
   for (int k = 0; k <= kDroopPoints; ++k) {
@@ -83,8 +85,8 @@ namespace {
 // a block spans less than one half-cycle (f below the envelope Nyquist), so it holds at most
 // one flip: each part is weighted by its length at the droop of its midpoint (the droop is
 // smooth: an exponential over the lag).
-void Template(const BeatAnalyzerModel& model, double f, double phase, bool faster,
-              std::vector<double>& out) {
+void Template(
+    const BeatAnalyzerModel& model, double f, double phase, bool faster, std::vector<double>& out) {
   const BeatAnalyzerSpec& spec = model.spec();
   const double dt = model.envelope_interval();
   const double dq = 2.0 * f * dt;  // half-cycles per block (< 1)
@@ -108,8 +110,12 @@ struct TemplateFit {
   bool faster = true;
 };
 
-TemplateFit Evaluate(const BeatAnalyzerModel& model, const std::vector<double>& r, double f,
-                     double phase, bool faster, BeatAnalyzerWorkspace& ws) {
+TemplateFit Evaluate(const BeatAnalyzerModel& model,
+                     const std::vector<double>& r,
+                     double f,
+                     double phase,
+                     bool faster,
+                     BeatAnalyzerWorkspace& ws) {
   Template(model, f, phase, faster, ws.tmpl);
   // Centred: the window's mean belongs to the own level, not to the line (a window holds a
   // non-integer number of cycles).
@@ -133,8 +139,12 @@ TemplateFit Evaluate(const BeatAnalyzerModel& model, const std::vector<double>& 
 
 // Coordinate search from (f0, phase0): steps of a quarter bin and 0.3 rad, halved when no
 // move improves, until the phase step is below 1e-3 rad (<= ~60 evaluations).
-TemplateFit FitTemplate(const BeatAnalyzerModel& model, const std::vector<double>& r, double f0,
-                        double phase0, bool faster, BeatAnalyzerWorkspace& ws) {
+TemplateFit FitTemplate(const BeatAnalyzerModel& model,
+                        const std::vector<double>& r,
+                        double f0,
+                        double phase0,
+                        bool faster,
+                        BeatAnalyzerWorkspace& ws) {
   const double bin = 1.0 / (model.spec().window * model.envelope_interval());
   TemplateFit best = Evaluate(model, r, f0, phase0, faster, ws);
   double df = 0.25 * bin, dp = 0.3;
@@ -158,7 +168,9 @@ TemplateFit FitTemplate(const BeatAnalyzerModel& model, const std::vector<double
 }
 
 // The CLEAN analysis of ws.residual (the envelope, oldest first) into `out`.
-void Analyze(const BeatAnalyzerModel& model, double d, BeatAnalyzerWorkspace& ws,
+void Analyze(const BeatAnalyzerModel& model,
+             double d,
+             BeatAnalyzerWorkspace& ws,
              BeatAnalyzerState& out) {
   const BeatAnalyzerSpec& spec = model.spec();
   const int n = spec.window;
@@ -184,10 +196,12 @@ void Analyze(const BeatAnalyzerModel& model, double d, BeatAnalyzerWorkspace& ws
     // Hann-windowed, zero-padded spectrum of the residual.
     for (int k = 0; k < p; ++k) {
       const double w = k < n ? 0.5 * (1.0 - std::cos(2.0 * M_PI * k / n)) : 0.0;
-      ws.fft[static_cast<size_t>(k)] = k < n ? std::complex<double>(w * r[static_cast<size_t>(k)], 0.0) : 0.0;
+      ws.fft[static_cast<size_t>(k)] =
+          k < n ? std::complex<double>(w * r[static_cast<size_t>(k)], 0.0) : 0.0;
     }
     internal::Fft(ws.fft);
-    for (int k = 0; k < p; ++k) ws.power[static_cast<size_t>(k)] = std::norm(ws.fft[static_cast<size_t>(k)]);
+    for (int k = 0; k < p; ++k)
+      ws.power[static_cast<size_t>(k)] = std::norm(ws.fft[static_cast<size_t>(k)]);
     // Noise level: the median over the band of the padded periodogram (robust to lines).
     std::vector<double>& band = ws.band;
     band.assign(ws.power.begin() + k_lo, ws.power.begin() + k_hi + 1);  // no reallocation
@@ -202,7 +216,8 @@ void Analyze(const BeatAnalyzerModel& model, double d, BeatAnalyzerWorkspace& ws
       bool taken = false;
       for (double fa : accepted) taken = taken || std::abs(f - fa) < 1.0 / (n * dt);
       if (taken) continue;
-      if (best < 0 || ws.power[static_cast<size_t>(k)] > ws.power[static_cast<size_t>(best)]) best = k;
+      if (best < 0 || ws.power[static_cast<size_t>(k)] > ws.power[static_cast<size_t>(best)])
+        best = k;
     }
     if (best < 0 || ws.power[static_cast<size_t>(best)] < threshold) break;
     // Parabolic interpolation of log power around the peak (Hann: near-Gaussian main lobe).
@@ -283,16 +298,21 @@ void Analyze(const BeatAnalyzerModel& model, double d, BeatAnalyzerWorkspace& ws
 
 }  // namespace
 
-void AnalyzeEnvelope(const BeatAnalyzerModel& model, const std::vector<double>& y, double d,
-                     BeatAnalyzerWorkspace& ws, BeatAnalyzerState& out) {
+void AnalyzeEnvelope(const BeatAnalyzerModel& model,
+                     const std::vector<double>& y,
+                     double d,
+                     BeatAnalyzerWorkspace& ws,
+                     BeatAnalyzerState& out) {
   osc::internal::CheckIntRange("beat_analyzer", "envelope.size()", static_cast<int64_t>(y.size()),
                                model.spec().window, model.spec().window);
   std::copy(y.begin(), y.end(), ws.residual.begin());
   Analyze(model, d, ws, out);
 }
 
-void StepBeatAnalyzer(const BeatAnalyzerModel& model, BeatAnalyzerState& s,
-                      BeatAnalyzerWorkspace& ws, const DeviceTick& tick) {
+void StepBeatAnalyzer(const BeatAnalyzerModel& model,
+                      BeatAnalyzerState& s,
+                      BeatAnalyzerWorkspace& ws,
+                      const DeviceTick& tick) {
   const BeatAnalyzerSpec& spec = model.spec();
   ++s.ticks;
   // Own parity from the emission about its running mean.
@@ -303,7 +323,8 @@ void StepBeatAnalyzer(const BeatAnalyzerModel& model, BeatAnalyzerState& s,
   s.amp_weight = lambda * s.amp_weight + 1.0;
   s.amp += (std::abs(dev) - s.amp) / s.amp_weight;
   // The first 2 horizons settle the mean (and the high-pass): not accumulated.
-  if (s.ticks <= 2 * static_cast<int64_t>(spec.mean_horizon) || !std::isfinite(tick.received)) return;
+  if (s.ticks <= 2 * static_cast<int64_t>(spec.mean_horizon) || !std::isfinite(tick.received))
+    return;
   s.block_sum += (dev >= 0 ? 1.0 : -1.0) * tick.received;
   if (++s.block_count < spec.block) return;
   const size_t n = s.ring.size();

@@ -23,11 +23,11 @@
 /// by tick, for a faster and for a slower partner) is fitted in frequency, phase and D
 /// (coordinate search on the explained energy), and subtracted with all its harmonics before
 /// the next peak is sought. The better of the two droop directions gives the sign of the
-/// offset; a line weaker than min_relative of the strongest is not taken. The threshold is set for a false-alarm probability `false_alarm` per
-/// analysis over all bins: the periodogram of Gaussian noise is exponential per bin, its
-/// median is ln 2 times its mean, so threshold = median / ln 2 x ln(bins / false_alarm).
-/// A line at frequency nu gives offset |f_j - f_i| = 2 nu and gain |g_ij| = D / (d r) (the sign
-/// of g_ij is not observable: the square wave's phase is arbitrary).
+/// offset; a line weaker than min_relative of the strongest is not taken. The threshold is set for
+/// a false-alarm probability `false_alarm` per analysis over all bins: the periodogram of Gaussian
+/// noise is exponential per bin, its median is ln 2 times its mean, so threshold = median / ln 2 x
+/// ln(bins / false_alarm). A line at frequency nu gives offset |f_j - f_i| = 2 nu and gain |g_ij| =
+/// D / (d r) (the sign of g_ij is not observable: the square wave's phase is arbitrary).
 ///
 /// Resolvable: offsets from 2 min_cycles / (window x block x period) up to 0.9 / (block x
 /// period) (envelope Nyquist); lines closer than ~2 bins merge; two partners with the same
@@ -38,12 +38,11 @@
 /// per line and a max_lines-square least-squares solve; state: the window ring (4 KB for
 /// 512 doubles); workspace: P complex + (max_lines + 6) x window doubles.
 
+#include <Eigen/Core>
 #include <complex>
 #include <cstdint>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "oscillators/perception/device_tick.h"
 #include "oscillators/perception/receiver_replica.h"
@@ -53,12 +52,12 @@ namespace shoal::osc::perception {
 /// Settings. Plain fields for sweeps.
 struct BeatAnalyzerSpec {
   ReceiverReplicaSpec receiver;  ///< the own chain (period, read delay, high-pass)
-  int block = 50;              ///< ticks per envelope sample (even, >= 2): 0.1 s at 2 ms
-  int window = 512;            ///< envelope samples analysed (power of two, >= 32): 51.2 s
-  int zero_pad = 4;            ///< FFT length = window x zero_pad (power of two, >= 1)
-  int analysis_every = 64;     ///< envelope samples between analyses (>= 1)
-  int max_lines = 8;           ///< lines reported at most (>= 1)
-  double false_alarm = 1e-3;   ///< probability of a noise line per analysis, in (0, 1)
+  int block = 50;                ///< ticks per envelope sample (even, >= 2): 0.1 s at 2 ms
+  int window = 512;              ///< envelope samples analysed (power of two, >= 32): 51.2 s
+  int zero_pad = 4;              ///< FFT length = window x zero_pad (power of two, >= 1)
+  int analysis_every = 64;       ///< envelope samples between analyses (>= 1)
+  int max_lines = 8;             ///< lines reported at most (>= 1)
+  double false_alarm = 1e-3;     ///< probability of a noise line per analysis, in (0, 1)
   /// A line weaker than this fraction of the strongest is not taken: the fitted template
   /// leaves ~1% of a line (model error) that noise alone would not explain (dynamic range).
   double min_relative = 0.02;
@@ -94,12 +93,12 @@ class BeatAnalyzerModel {
 
 /// One other clock.
 struct BeatLine {
-  double frequency = 0.0;   ///< of the envelope square wave [Hz]
-  double offset = 0.0;      ///< |f_j - f_i| = 2 x frequency [Hz]
-  double amplitude = 0.0;   ///< fundamental amplitude A of the envelope [map units]
+  double frequency = 0.0;         ///< of the envelope square wave [Hz]
+  double offset = 0.0;            ///< |f_j - f_i| = 2 x frequency [Hz]
+  double amplitude = 0.0;         ///< fundamental amplitude A of the envelope [map units]
   double square_amplitude = 0.0;  ///< D [map units]
-  bool faster = true;       ///< the partner's clock is faster (from the droop's direction)
-  double gain = 0.0;        ///< |g_ij| = D / (d r) [map units per map unit]
+  bool faster = true;             ///< the partner's clock is faster (from the droop's direction)
+  double gain = 0.0;              ///< |g_ij| = D / (d r) [map units per map unit]
 };
 
 /// State: the parity, the block, the ring buffer and the last analysis.
@@ -113,10 +112,10 @@ struct BeatAnalyzerState {
   int64_t envelope_count = 0;
   // Last analysis.
   bool analysed = false;
-  double analysis_time = 0.0;        ///< [s]
-  double own_level = 0.0;            ///< L [map units]
-  double noise_floor = 0.0;          ///< mean noise power per bin of the last analysis
-  std::vector<BeatLine> lines;       ///< by decreasing amplitude
+  double analysis_time = 0.0;   ///< [s]
+  double own_level = 0.0;       ///< L [map units]
+  double noise_floor = 0.0;     ///< mean noise power per bin of the last analysis
+  std::vector<BeatLine> lines;  ///< by decreasing amplitude
 };
 
 /// Scratch of the analysis (FFT buffer), sized for the model.
@@ -131,12 +130,17 @@ struct BeatAnalyzerWorkspace {
 BeatAnalyzerState MakeBeatAnalyzerState(const BeatAnalyzerModel& model);
 
 /// Feeds one tick; runs an analysis when one is due.
-void StepBeatAnalyzer(const BeatAnalyzerModel& model, BeatAnalyzerState& state,
-                      BeatAnalyzerWorkspace& ws, const DeviceTick& tick);
+void StepBeatAnalyzer(const BeatAnalyzerModel& model,
+                      BeatAnalyzerState& state,
+                      BeatAnalyzerWorkspace& ws,
+                      const DeviceTick& tick);
 
 /// Analyses an envelope series y (uniform, interval dt, oldest first) as StepBeatAnalyzer
 /// does; `d` is the emission half-amplitude for the gains. Exposed for tests and tools.
-void AnalyzeEnvelope(const BeatAnalyzerModel& model, const std::vector<double>& y, double d,
-                     BeatAnalyzerWorkspace& ws, BeatAnalyzerState& out);
+void AnalyzeEnvelope(const BeatAnalyzerModel& model,
+                     const std::vector<double>& y,
+                     double d,
+                     BeatAnalyzerWorkspace& ws,
+                     BeatAnalyzerState& out);
 
 }  // namespace shoal::osc::perception

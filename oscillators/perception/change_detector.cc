@@ -1,9 +1,9 @@
 #include "oscillators/perception/change_detector.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "oscillators/internal/validate.h"
 
@@ -77,8 +77,8 @@ bool FitBaseline(const ChangeDetectorSpec& spec, ChangeDetectorState& s) {
 
 }  // namespace
 
-void StepChangeDetector(const ChangeDetectorSpec& spec, ChangeDetectorState& s, double t,
-                        double u, double w) {
+void StepChangeDetector(
+    const ChangeDetectorSpec& spec, ChangeDetectorState& s, double t, double u, double w) {
   if (!std::isfinite(u) || !std::isfinite(w)) return;
   if (s.phase == ChangePhase::kTraining) {
     ++s.n;
@@ -90,6 +90,7 @@ void StepChangeDetector(const ChangeDetectorSpec& spec, ChangeDetectorState& s, 
     if (s.n >= spec.training) {
       if (FitBaseline(spec, s)) {
         s.phase = ChangePhase::kArmed;
+        s.baseline_time = t;
         s.active = false;
       } else {
         ResetTraining(s);

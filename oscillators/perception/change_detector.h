@@ -27,9 +27,9 @@ namespace shoal::osc::perception {
 
 /// Settings. Plain fields for sweeps.
 struct ChangeDetectorSpec {
-  double relative_shift = 0.01;         ///< design change |Delta T| / |T0|, > 0
-  double false_alarm_interval = 1e5;    ///< target ticks between false alarms, > 1
-  int training = 256;                   ///< ticks of each (re-)training fit, >= 8
+  double relative_shift = 0.01;       ///< design change |Delta T| / |T0|, > 0
+  double false_alarm_interval = 1e5;  ///< target ticks between false alarms, > 1
+  int training = 256;                 ///< ticks of each (re-)training fit, >= 8
   /// Lower bound of sigma0 [map units] (e.g. the ADC's lsb/sqrt(12)), so that a noise-free
   /// model does not make the detector infinitely sensitive; >= 0.
   double sigma_floor = 0.0;
@@ -52,20 +52,21 @@ struct ChangeDetectorState {
   int64_t n = 0;
   double su = 0, suu = 0, sw = 0, suw = 0, sww = 0;
   // Baseline.
-  bool baseline = false;   ///< a baseline was fitted at least once
+  bool baseline = false;       ///< a baseline was fitted at least once
+  double baseline_time = 0.0;  ///< [s] when the last training fit completed
   double t0 = 0, b0 = 0, sigma0 = 0, u_rms = 0, delta = 0, threshold = 0, shift = 0;
   double s_plus = 0, s_minus = 0;
   // Alarms.
   int64_t alarms = 0;
-  bool active = false;      ///< an alarm was raised and the detector is re-training
-  double alarm_time = 0.0;  ///< [s] of the last alarm
-  int alarm_sign = 0;       ///< +1: T grew, -1: T fell
-  double last_change = 0.0; ///< relative change of T between the last two training fits
+  bool active = false;       ///< an alarm was raised and the detector is re-training
+  double alarm_time = 0.0;   ///< [s] of the last alarm
+  int alarm_sign = 0;        ///< +1: T grew, -1: T fell
+  double last_change = 0.0;  ///< relative change of T between the last two training fits
 };
 
 /// Feeds one usable tick: regressor u and received w (from the coupling estimator's replica)
 /// at time t. Samples the estimator did not use (warm-up, saturated) must not be fed.
-void StepChangeDetector(const ChangeDetectorSpec& spec, ChangeDetectorState& state, double t,
-                        double u, double w);
+void StepChangeDetector(
+    const ChangeDetectorSpec& spec, ChangeDetectorState& state, double t, double u, double w);
 
 }  // namespace shoal::osc::perception

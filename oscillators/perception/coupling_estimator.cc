@@ -58,15 +58,15 @@ CouplingEstimatorModel::CouplingEstimatorModel(const CouplingEstimatorSpec& spec
   }
 }
 
-void StepCouplingEstimator(const CouplingEstimatorModel& model, CouplingEstimatorState& s,
+void StepCouplingEstimator(const CouplingEstimatorModel& model,
+                           CouplingEstimatorState& s,
                            const DeviceTick& tick) {
   const double h = StepReceiverReplica(model.receiver(), s.replica, tick.time, tick.emitted);
   const double u = model.Regressor(h);
   const double w = tick.received;
   ++s.ticks;
   s.last_u = u;
-  s.last_used = s.ticks > model.spec().warmup && std::isfinite(w) &&
-                !model.receiver().Saturated(w);
+  s.last_used = s.ticks > model.spec().warmup && std::isfinite(w) && !model.receiver().Saturated(w);
   if (!s.last_used) return;
   // Exponentially weighted sums: every older sample loses a factor lambda per tick.
   const double l = model.forgetting();

@@ -34,7 +34,7 @@ namespace shoal::osc::perception {
 
 /// How the partners' ticks sit relative to the own read instant.
 enum class PartnerTiming { kAligned, kUniform, kGivenLag };
-std::string_view ToString(PartnerTiming timing);  ///< "aligned" / "uniform" / "lag"
+std::string_view ToString(PartnerTiming timing);          ///< "aligned" / "uniform" / "lag"
 PartnerTiming ParsePartnerTiming(std::string_view name);  ///< throws shoal::InputError
 
 /// Settings. Plain fields for sweeps.
@@ -46,10 +46,10 @@ struct CouplingEstimatorSpec {
   /// std_error, since G = (T - g_ii)/kappa inherits it.
   double self_gain_std_error = 0.0;
   PartnerTiming partner_timing = PartnerTiming::kAligned;
-  double partner_lag = 0.0;   ///< kGivenLag: time from a partner's tick to the own read [s]
-  double horizon = 256.0;     ///< memory of the fit [ticks], >= 4
-  int warmup = 16;            ///< first ticks not fitted (high-pass and partners settling), >= 0
-  int min_samples = 32;       ///< fitted ticks before an estimate is valid, >= 3
+  double partner_lag = 0.0;  ///< kGivenLag: time from a partner's tick to the own read [s]
+  double horizon = 256.0;    ///< memory of the fit [ticks], >= 4
+  int warmup = 16;           ///< first ticks not fitted (high-pass and partners settling), >= 0
+  int min_samples = 32;      ///< fitted ticks before an estimate is valid, >= 3
   /// Smallest weighted standard deviation of u [map units] for a valid fit: 1e-3 is 1% of
   /// the period-two amplitude; below it the device is near its fixed point and T is
   /// unidentifiable.
@@ -64,8 +64,8 @@ class CouplingEstimatorModel {
   explicit CouplingEstimatorModel(const CouplingEstimatorSpec& spec);
   const CouplingEstimatorSpec& spec() const { return spec_; }
   const ReceiverReplicaModel& receiver() const { return receiver_; }
-  double forgetting() const { return lambda_; }        ///< lambda = 1 - 1/horizon
-  double partner_factor() const { return kappa_; }     ///< kappa
+  double forgetting() const { return lambda_; }     ///< lambda = 1 - 1/horizon
+  double partner_factor() const { return kappa_; }  ///< kappa
   /// u_n for a replica output h (the regressor of the fit).
   double Regressor(double h) const {
     return receiver_.GainFactor((h >= 0.0) == path_positive_) * h;
@@ -82,11 +82,11 @@ class CouplingEstimatorModel {
 /// What changes every tick.
 struct CouplingEstimatorState {
   ReceiverReplicaState replica;
-  int64_t ticks = 0;      ///< ticks seen
-  int64_t fitted = 0;     ///< ticks in the fit
+  int64_t ticks = 0;                                                   ///< ticks seen
+  int64_t fitted = 0;                                                  ///< ticks in the fit
   double s1 = 0, s1sq = 0, su = 0, suu = 0, sw = 0, suw = 0, sww = 0;  ///< weighted sums
-  double last_u = 0.0;    ///< regressor of the last tick
-  bool last_used = false; ///< the last tick entered the fit (not warm-up, not saturated)
+  double last_u = 0.0;     ///< regressor of the last tick
+  bool last_used = false;  ///< the last tick entered the fit (not warm-up, not saturated)
 };
 
 /// The estimate now.
@@ -98,13 +98,14 @@ struct CouplingEstimate {
   /// of G_i: sqrt(fit^2 + calibration^2) / kappa, the fit's from the residual scatter
   /// (Cramer-Rao under the model), the calibration's from self_gain_std_error.
   double std_error = 0.0;
-  double fit_std_error = 0.0; ///< the fit's part alone [of G_i]
-  double residual_rms = 0.0;  ///< sigma of eps [map units]
-  double excitation = 0.0;    ///< weighted standard deviation of u [map units]
+  double fit_std_error = 0.0;  ///< the fit's part alone [of G_i]
+  double residual_rms = 0.0;   ///< sigma of eps [map units]
+  double excitation = 0.0;     ///< weighted standard deviation of u [map units]
 };
 
 /// Feeds one tick.
-void StepCouplingEstimator(const CouplingEstimatorModel& model, CouplingEstimatorState& state,
+void StepCouplingEstimator(const CouplingEstimatorModel& model,
+                           CouplingEstimatorState& state,
                            const DeviceTick& tick);
 /// The fit now.
 CouplingEstimate ReadCouplingEstimator(const CouplingEstimatorModel& model,

@@ -30,7 +30,8 @@ SelfPath RecoverSelfPath(const DevicePerceptionSpec& s) {
   replay.receiver = s.receiver;
   replay.alpha = s.alpha;
   return s.single_k1
-             ? SelfPathFromSingleK1(replay, s.k1_positive, s.known_offset, s.calibration_residual_rms)
+             ? SelfPathFromSingleK1(replay, s.k1_positive, s.known_offset,
+                                    s.calibration_residual_rms)
              : SelfPathFromSignK1(replay, s.k1_positive, s.k1_negative, s.calibration_residual_rms);
 }
 BeatAnalyzerSpec BeatSpecFor(const DevicePerceptionSpec& s) {
@@ -66,8 +67,10 @@ DevicePerceptionState MakeDevicePerceptionState(const DevicePerceptionModel& mod
   return s;
 }
 
-void StepDevicePerception(const DevicePerceptionModel& model, DevicePerceptionState& s,
-                          DevicePerceptionWorkspace& ws, const DeviceTick& tick) {
+void StepDevicePerception(const DevicePerceptionModel& model,
+                          DevicePerceptionState& s,
+                          DevicePerceptionWorkspace& ws,
+                          const DeviceTick& tick) {
   StepCouplingEstimator(model.coupling(), s.coupling, tick);
   if (model.ratio_enabled()) StepRatioEstimator(model.ratio(), s.ratio, tick.x);
   // The detector learns and watches the same regression, on the ticks the estimator used.
@@ -77,7 +80,8 @@ void StepDevicePerception(const DevicePerceptionModel& model, DevicePerceptionSt
   if (model.spec().beats) StepBeatAnalyzer(model.beat(), s.beat, ws.beat, tick);
 }
 
-void ReadDevicePerception(const DevicePerceptionModel& model, const DevicePerceptionState& s,
+void ReadDevicePerception(const DevicePerceptionModel& model,
+                          const DevicePerceptionState& s,
                           std::vector<PerceptionValue>* out) {
   out->clear();
   auto put = [&](std::string_view name, double v, bool valid, int index = -1) {
@@ -93,8 +97,8 @@ void ReadDevicePerception(const DevicePerceptionModel& model, const DevicePercep
   }
   const DevicePerceptionSpec& spec = model.spec();
   if (spec.gain_per_neighbour != 0.0) {
-    const NeighbourEstimate n =
-        NeighboursFromCouplingSum(c.coupling_sum, c.std_error, spec.gain_per_neighbour, spec.gain_spread);
+    const NeighbourEstimate n = NeighboursFromCouplingSum(
+        c.coupling_sum, c.std_error, spec.gain_per_neighbour, spec.gain_spread);
     put("neighbours", n.count, c.valid && n.valid);
   } else if (spec.beats) {
     put("neighbours", static_cast<double>(s.beat.lines.size()), s.beat.analysed);
@@ -115,8 +119,9 @@ void ReadDevicePerception(const DevicePerceptionModel& model, const DevicePercep
     // Lines in increasing offset (the analysis keeps them by decreasing amplitude).
     const size_t first = out->size();
     for (const BeatLine& l : b.lines) put("clock_offset", l.offset, true);
-    std::sort(out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
-              [](const PerceptionValue& a, const PerceptionValue& b) { return a.estimate < b.estimate; });
+    std::sort(
+        out->begin() + static_cast<std::ptrdiff_t>(first), out->end(),
+        [](const PerceptionValue& a, const PerceptionValue& b) { return a.estimate < b.estimate; });
     for (size_t k = first; k < out->size(); ++k) (*out)[k].index = static_cast<int>(k - first);
   }
 }

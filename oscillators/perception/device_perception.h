@@ -40,8 +40,8 @@ namespace shoal::osc::perception {
 
 /// What the device knows (its map, its chain, its calibration) and the estimators' settings.
 struct DevicePerceptionSpec {
-  double alpha = 3.1;   ///< own map parameter
-  double k2 = 0.0;      ///< own coupling coefficient
+  double alpha = 3.1;  ///< own map parameter
+  double k2 = 0.0;     ///< own coupling coefficient
   /// The own chain; also used for the calibration replay and every estimator.
   ReceiverReplicaSpec receiver;
   /// How the self-calibration ran (its `receiver` is replaced by the one above).
@@ -105,8 +105,10 @@ struct DevicePerceptionWorkspace {
 DevicePerceptionState MakeDevicePerceptionState(const DevicePerceptionModel& model);
 
 /// Feeds one tick to every estimator.
-void StepDevicePerception(const DevicePerceptionModel& model, DevicePerceptionState& state,
-                          DevicePerceptionWorkspace& ws, const DeviceTick& tick);
+void StepDevicePerception(const DevicePerceptionModel& model,
+                          DevicePerceptionState& state,
+                          DevicePerceptionWorkspace& ws,
+                          const DeviceTick& tick);
 
 /// One named estimate. `quantity` points to a static name; a per-line quantity
 /// ("clock_offset") has index >= 0 and is written "<quantity>_<index>".
@@ -119,7 +121,8 @@ struct PerceptionValue {
 
 /// The estimates now (see file comment), replacing *out's contents (its capacity is reused:
 /// no allocation once it has held max_lines + 12 values).
-void ReadDevicePerception(const DevicePerceptionModel& model, const DevicePerceptionState& state,
+void ReadDevicePerception(const DevicePerceptionModel& model,
+                          const DevicePerceptionState& state,
                           std::vector<PerceptionValue>* out);
 
 }  // namespace shoal::osc::perception

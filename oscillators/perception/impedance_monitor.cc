@@ -1,9 +1,9 @@
 #include "oscillators/perception/impedance_monitor.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "oscillators/internal/validate.h"
 #include "oscillators/perception/change_detector.h"
@@ -40,10 +40,10 @@ namespace {
 // Upper-tail normal quantile z with P(Z > z) = p (Acklam's rational approximation, |rel
 // error| < 1.2e-9), for the interference test.
 double NormalUpperQuantile(double p) {
-  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
+  static const double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,  -2.759285104469687e+02,
                              1.383577518672690e+02,  -3.066479806614716e+01, 2.506628277459239e+00};
   static const double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                             6.680131188771972e+01,  -1.328068155288572e+01};
+                             6.680131188771972e+01, -1.328068155288572e+01};
   static const double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
                              -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
   static const double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
@@ -95,11 +95,13 @@ void CloseWindow(const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& s, dou
     if (s.n_train >= spec.training) {
       const double k = s.n_train;
       s.mean_lz = s.sum_lz / k;
-      s.sd_lz = std::max(spec.noise_floor,
-                         std::sqrt(std::max(0.0, (s.sum_lz2 - k * s.mean_lz * s.mean_lz) / (k - 1))));
+      s.sd_lz =
+          std::max(spec.noise_floor,
+                   std::sqrt(std::max(0.0, (s.sum_lz2 - k * s.mean_lz * s.mean_lz) / (k - 1))));
       s.mean_q2 = s.sum_q2 / k;
-      s.sd_q2 = std::max(spec.noise_floor,
-                         std::sqrt(std::max(0.0, (s.sum_q4 - k * s.mean_q2 * s.mean_q2) / (k - 1))));
+      s.sd_q2 =
+          std::max(spec.noise_floor,
+                   std::sqrt(std::max(0.0, (s.sum_q4 - k * s.mean_q2 * s.mean_q2) / (k - 1))));
       s.baseline_z = std::exp(s.mean_lz);
       s.delta = std::log1p(spec.relative_shift) / s.sd_lz;
       s.threshold = DesignCusumThreshold(s.delta, spec.false_alarm_interval);
@@ -130,8 +132,8 @@ void CloseWindow(const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& s, dou
 
 }  // namespace
 
-void StepImpedanceMonitor(const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& s, double t,
-                          double v, double i) {
+void StepImpedanceMonitor(
+    const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& s, double t, double v, double i) {
   s.window_ready = false;
   if (!std::isfinite(t) || !std::isfinite(v) || !std::isfinite(i)) return;
   if (s.count == 0) s.t_first = t;

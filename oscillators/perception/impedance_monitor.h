@@ -32,10 +32,10 @@
 namespace shoal::osc::perception {
 
 struct ImpedanceMonitorSpec {
-  double frequency = 100.0;       ///< own drive frequency [Hz], > 0
-  int samples_per_window = 1000;  ///< >= 8
-  int training = 20;              ///< windows of each (re-)training, >= 4
-  double relative_shift = 2e-3;   ///< design change of |Z_own|, > 0
+  double frequency = 100.0;           ///< own drive frequency [Hz], > 0
+  int samples_per_window = 1000;      ///< >= 8
+  int training = 20;                  ///< windows of each (re-)training, >= 4
+  double relative_shift = 2e-3;       ///< design change of |Z_own|, > 0
   double false_alarm_interval = 1e4;  ///< windows between false alarms (each test), > 1
   /// |dZ/Z| at or above which a change without interference is still called a dipole (the
   /// paper's level separation); 0.05 by default, a scene-dependent choice.
@@ -54,9 +54,9 @@ struct ImpedanceMonitorState {
   // Current window.
   int count = 0;
   double t_first = 0.0;
-  double sv2 = 0, si2 = 0;                       // sums of v^2, i^2
-  double cc = 0, ss = 0, cs = 0;                 // sums of cos^2, sin^2, cos sin
-  double vc = 0, vs = 0, ic = 0, is = 0;         // projections
+  double sv2 = 0, si2 = 0;                // sums of v^2, i^2
+  double cc = 0, ss = 0, cs = 0;          // sums of cos^2, sin^2, cos sin
+  double vc = 0, vs = 0, ic = 0, is = 0;  // projections
   // Last window.
   int64_t windows = 0;
   double z_rms = 0, z_own = 0, q = 0;
@@ -70,15 +70,15 @@ struct ImpedanceMonitorState {
   double s_plus = 0, s_minus = 0;
   // Alarms.
   int64_t alarms = 0;
-  bool active = false;        ///< re-training after an alarm
+  bool active = false;  ///< re-training after an alarm
   double alarm_time = 0.0;
   ImpedanceEvent last_event = ImpedanceEvent::kNone;
-  double last_change = 0.0;   ///< |Z_own| / baseline - 1 at the alarm
+  double last_change = 0.0;  ///< |Z_own| / baseline - 1 at the alarm
   bool last_interference = false;
 };
 
 /// Feeds one sample: time t [s], own drive voltage v [V], own current i [A].
-void StepImpedanceMonitor(const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& state, double t,
-                          double v, double i);
+void StepImpedanceMonitor(
+    const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& state, double t, double v, double i);
 
 }  // namespace shoal::osc::perception

@@ -5,8 +5,10 @@
 
 namespace shoal::osc::perception {
 
-NeighbourEstimate NeighboursFromCouplingSum(double coupling_sum, double coupling_std_error,
-                                            double gain_per_neighbour, double relative_spread) {
+NeighbourEstimate NeighboursFromCouplingSum(double coupling_sum,
+                                            double coupling_std_error,
+                                            double gain_per_neighbour,
+                                            double relative_spread) {
   NeighbourEstimate e;
   if (!std::isfinite(coupling_sum) || !std::isfinite(coupling_std_error) ||
       !std::isfinite(gain_per_neighbour) || gain_per_neighbour == 0.0 ||

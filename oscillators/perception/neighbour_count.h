@@ -22,7 +22,9 @@ struct NeighbourEstimate {
 /// n from G (with its standard error), the per-neighbour gain g_1 (non-zero) and the
 /// relative spread of the individual gains about it (>= 0). Invalid for non-finite input or
 /// g_1 == 0.
-NeighbourEstimate NeighboursFromCouplingSum(double coupling_sum, double coupling_std_error,
-                                            double gain_per_neighbour, double relative_spread);
+NeighbourEstimate NeighboursFromCouplingSum(double coupling_sum,
+                                            double coupling_std_error,
+                                            double gain_per_neighbour,
+                                            double relative_spread);
 
 }  // namespace shoal::osc::perception

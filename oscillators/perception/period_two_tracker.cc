@@ -35,7 +35,8 @@ PeriodTwoReading ReadPeriodTwoTracker(const PeriodTwoTrackerSpec& spec,
   r.orbit.high = s.mean[r.high_phase];
   r.orbit.low = s.mean[1 - r.high_phase];
   for (int k = 0; k < 2; ++k) {
-    if (s.weight[k] > 0) r.spread = std::max(r.spread, std::sqrt(std::max(0.0, s.m2[k] / s.weight[k])));
+    if (s.weight[k] > 0)
+      r.spread = std::max(r.spread, std::sqrt(std::max(0.0, s.m2[k] / s.weight[k])));
   }
   const double separation = r.orbit.high - r.orbit.low;
   r.period_two = s.count[0] >= spec.min_samples && s.count[1] >= spec.min_samples &&

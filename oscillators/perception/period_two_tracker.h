@@ -20,8 +20,8 @@ namespace shoal::osc::perception {
 
 /// Settings of the tracker. Plain fields for sweeps.
 struct PeriodTwoTrackerSpec {
-  double horizon = 64.0;         ///< memory [ticks], >= 4
-  int min_samples = 8;           ///< per phase before a verdict, >= 1
+  double horizon = 64.0;  ///< memory [ticks], >= 4
+  int min_samples = 8;    ///< per phase before a verdict, >= 1
   /// Smallest |M_0 - M_1| [units of x] that counts as an oscillation: 1e-3 is 1% of the
   /// paper's period-two amplitude (0.087 - (-0.119) = 0.21 at alpha = 3.1).
   double min_separation = 1e-3;
@@ -36,10 +36,10 @@ struct PeriodTwoTrackerSpec {
 
 /// State: per phase the weight, mean and weighted sum of squared deviations.
 struct PeriodTwoTrackerState {
-  int64_t samples = 0;     ///< samples seen
+  int64_t samples = 0;  ///< samples seen
   double weight[2] = {0, 0};
   double mean[2] = {0, 0};
-  double m2[2] = {0, 0};   ///< sum of weighted squared deviations
+  double m2[2] = {0, 0};  ///< sum of weighted squared deviations
   int64_t count[2] = {0, 0};
 };
 

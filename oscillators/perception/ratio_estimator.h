@@ -25,8 +25,8 @@ namespace shoal::osc::perception {
 /// Settings.
 struct RatioEstimatorSpec {
   SyncCouplingForm form = SyncCouplingForm::kEmission;
-  double alpha = 3.1;   ///< the device's own map parameter (finite)
-  double k2 = 0.0;      ///< kEmission: the device's k2 (non-zero); unused for kState
+  double alpha = 3.1;        ///< the device's own map parameter (finite)
+  double k2 = 0.0;           ///< kEmission: the device's k2 (non-zero); unused for kState
   bool joint_alpha = false;  ///< estimate alpha from the amplitudes too
   PeriodTwoTrackerSpec tracker;
   /// Throws shoal::InputError naming the field.

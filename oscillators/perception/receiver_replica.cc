@@ -55,7 +55,9 @@ void Jump(const ReceiverReplicaModel& m, ReceiverReplicaState& s, double t, doub
 
 }  // namespace
 
-double StepReceiverReplica(const ReceiverReplicaModel& m, ReceiverReplicaState& s, double tick_time,
+double StepReceiverReplica(const ReceiverReplicaModel& m,
+                           ReceiverReplicaState& s,
+                           double tick_time,
                            double emitted) {
   // The previous pulse returned to zero if it ended before this tick (the engine decides
   // "pulse_duration < time to the next tick" at the tick; a jittered late tick thus sees a
@@ -80,8 +82,9 @@ double PeriodTwoResponse(const ReceiverReplicaModel& m, double lag) {
   // Enough periods for the high-pass to forget its start (exp(-40) ~ 4e-18), at least 4.
   const double tau = m.tau();
   const int64_t ticks =
-      std::isfinite(tau) ? std::max<int64_t>(4, 2 * static_cast<int64_t>(std::ceil(20.0 * tau / spec.period)))
-                         : 4;
+      std::isfinite(tau)
+          ? std::max<int64_t>(4, 2 * static_cast<int64_t>(std::ceil(20.0 * tau / spec.period)))
+          : 4;
   ReceiverReplicaState s;
   double sum = 0.0;
   for (int64_t k = 0; k < ticks; ++k) {

@@ -66,8 +66,8 @@ class ReceiverReplicaModel {
 
 /// The replica's high-pass state.
 struct ReceiverReplicaState {
-  double y = 0.0;      ///< high-pass output at time t [map units]
-  double u = 0.0;      ///< input level since the last jump
+  double y = 0.0;                                       ///< high-pass output at time t [map units]
+  double u = 0.0;                                       ///< input level since the last jump
   double t = -std::numeric_limits<double>::infinity();  ///< time of y; -inf: at rest
   /// End of the last pulse; applied at the next tick if it comes later, else never.
   double pulse_end = std::numeric_limits<double>::infinity();
@@ -76,8 +76,10 @@ struct ReceiverReplicaState {
 /// Feeds the own emission `emitted` written at `tick_time` (non-decreasing) and returns the
 /// high-passed own emission at the ADC instant tick_time + read_delay; the state is then at
 /// that instant.
-double StepReceiverReplica(const ReceiverReplicaModel& model, ReceiverReplicaState& state,
-                           double tick_time, double emitted);
+double StepReceiverReplica(const ReceiverReplicaModel& model,
+                           ReceiverReplicaState& state,
+                           double tick_time,
+                           double emitted);
 
 /// Steady-state high-pass output for a period-two emission +1, -1, +1, ... (ticks at the
 /// nominal period), read `lag` after a tick (0 <= lag < period), as the mean magnitude over

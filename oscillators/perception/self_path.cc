@@ -67,8 +67,8 @@ ReplaySums Replay(const SelfCalibrationReplay& r, bool positive_path) {
 
 SelfPath SolveSign(const ReplaySums& s, double k1_positive, double k1_negative, double sigma) {
   if (s.pos.count == 0 || s.neg.count == 0) {
-    throw InputError("self_path: the replayed calibration orbit has " + std::to_string(s.pos.count) +
-                     " positive and " + std::to_string(s.neg.count) +
+    throw InputError("self_path: the replayed calibration orbit has " +
+                     std::to_string(s.pos.count) + " positive and " + std::to_string(s.neg.count) +
                      " negative emissions; a sign-dependent k1 needs both");
   }
   // k1_+- = g A_+- + b B_+-.
@@ -89,8 +89,10 @@ SelfPath SolveSign(const ReplaySums& s, double k1_positive, double k1_negative, 
 
 }  // namespace
 
-SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay, double k1_positive,
-                            double k1_negative, double residual_rms) {
+SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay,
+                            double k1_positive,
+                            double k1_negative,
+                            double residual_rms) {
   osc::internal::CheckFinite("self_path", "k1_positive", k1_positive);
   osc::internal::CheckFinite("self_path", "k1_negative", k1_negative);
   osc::internal::CheckNonNegative("self_path", "residual_rms", residual_rms);
@@ -100,7 +102,9 @@ SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay, double k1_posit
   return p;
 }
 
-SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, double offset,
+SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay,
+                              double k1,
+                              double offset,
                               double residual_rms) {
   osc::internal::CheckFinite("self_path", "k1", k1);
   osc::internal::CheckFinite("self_path", "offset", offset);

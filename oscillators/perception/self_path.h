@@ -22,12 +22,12 @@ namespace shoal::osc::perception {
 /// How the device calibrated (the engine's [device.calibration] and DAC). Plain fields.
 struct SelfCalibrationReplay {
   MapKind map = MapKind::kTransformed;
-  double alpha = 3.1;      ///< finite
-  double x0 = 0.1;         ///< start of the calibration orbit
-  int steps = 64;          ///< calibration ticks (engine default)
-  int discard = 16;        ///< transient ticks dropped (engine default)
-  double k_dac = 0.0;      ///< DAC codes per unit x; 0 = no quantisation
-  int dac_bits = 12;       ///< 2..24
+  double alpha = 3.1;  ///< finite
+  double x0 = 0.1;     ///< start of the calibration orbit
+  int steps = 64;      ///< calibration ticks (engine default)
+  int discard = 16;    ///< transient ticks dropped (engine default)
+  double k_dac = 0.0;  ///< DAC codes per unit x; 0 = no quantisation
+  int dac_bits = 12;   ///< 2..24
   ReceiverReplicaSpec receiver;
   /// Throws shoal::InputError naming the field.
   void Validate(std::string_view where = "self_calibration_replay") const;
@@ -46,11 +46,15 @@ struct SelfPath {
 /// residual rms (engine SelfCalibrationResult::residual_rms; 0: no error estimate). Throws
 /// InputError if the replayed orbit has no positive or no negative emission, NumericalError
 /// if the two equations are (near) dependent.
-SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay, double k1_positive,
-                            double k1_negative, double residual_rms = 0.0);
+SelfPath SelfPathFromSignK1(const SelfCalibrationReplay& replay,
+                            double k1_positive,
+                            double k1_negative,
+                            double residual_rms = 0.0);
 
 /// From a single k1 fitted over all non-zero emissions, with the offset b known.
-SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay, double k1, double offset,
+SelfPath SelfPathFromSingleK1(const SelfCalibrationReplay& replay,
+                              double k1,
+                              double offset,
                               double residual_rms = 0.0);
 
 }  // namespace shoal::osc::perception

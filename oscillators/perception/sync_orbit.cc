@@ -1,8 +1,8 @@
 #include "oscillators/perception/sync_orbit.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "oscillators/internal/enum_names.h"

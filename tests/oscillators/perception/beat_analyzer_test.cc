@@ -2,11 +2,11 @@
 // envelopes and on clocked devices of the testbed with k2 = 0.
 #include "oscillators/perception/beat_analyzer.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -99,7 +99,8 @@ TEST(BeatAnalyzer, CountsTheOtherClocksOfTheTestbed) {
   std::sort(lines.begin(), lines.end(), [](auto& a, auto& b) { return a.offset < b.offset; });
   const double truth_offset[3] = {0.2, 0.5, 0.9};
   const bool truth_faster[3] = {true, true, false};
-  const double truth_gain[3] = {std::abs(spec.g(0, 1)), std::abs(spec.g(0, 2)), std::abs(spec.g(0, 3))};
+  const double truth_gain[3] = {std::abs(spec.g(0, 1)), std::abs(spec.g(0, 2)),
+                                std::abs(spec.g(0, 3))};
   for (int j = 0; j < 3; ++j) {
     EXPECT_NEAR(lines[j].offset, truth_offset[j], 0.01) << j;
     // |g_0j|: the square-wave model ignores the slow droop within each slip (~1%) and the

@@ -2,9 +2,9 @@
 // against Monte Carlo run lengths, and detection of gain steps in the testbed.
 #include "oscillators/perception/change_detector.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -55,8 +55,10 @@ TEST(ChangeDetector, ThresholdGrowsWithTheInterval) {
 
 // Runs the scenario's devices with estimator + detector; returns per device the first alarm
 // time (or -1).
-std::vector<double> FirstAlarms(testbed::TestbedSpec spec, const ChangeDetectorSpec& cd,
-                                double duration, std::vector<double>* change = nullptr) {
+std::vector<double> FirstAlarms(testbed::TestbedSpec spec,
+                                const ChangeDetectorSpec& cd,
+                                double duration,
+                                std::vector<double>* change = nullptr) {
   testbed::Testbed tb(spec);
   const int m = tb.num_devices();
   std::vector<CouplingEstimatorModel> models;
@@ -101,7 +103,8 @@ TEST(ChangeDetector, OnePercentStepOfTheOwnPathIsFoundWithinFiftyTicks) {
       EXPECT_GE(first[i], 1.0) << "false alarm before the step, device " << i << " seed " << seed;
       EXPECT_LT(first[i], 1.0 + 50 * 2e-3) << "device " << i << " seed " << seed;
       // Re-learnt after the alarm: T = g_ii + G grew by 1% of g_ii (g_ii / T ~ 0.98).
-      const double expected = 0.01 * spec.g(i, i) / (spec.g(i, i) + spec.g.row(i).sum() - spec.g(i, i));
+      const double expected =
+          0.01 * spec.g(i, i) / (spec.g(i, i) + spec.g.row(i).sum() - spec.g(i, i));
       EXPECT_NEAR(change[i], expected, 2e-3) << i;
     }
   }

@@ -3,10 +3,10 @@
 // self-calibration and noise (tests/oscillators/perception/testbed.h).
 #include "oscillators/perception/coupling_estimator.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numeric>
-
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "tests/oscillators/perception/scenario.h"

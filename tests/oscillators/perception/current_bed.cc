@@ -1,8 +1,7 @@
 #include "tests/oscillators/perception/current_bed.h"
 
-#include <cmath>
-
 #include <Eigen/LU>
+#include <cmath>
 
 #include "common/random.h"
 #include "field/grid.h"
@@ -42,7 +41,8 @@ Eigen::MatrixXd CurrentBed::Resistance(const std::vector<CurrentPort>& ports,
     for (int side : {1, -1}) {
       field::Electrode& e = side > 0 ? p.plus : p.minus;
       e.name = p.name + (side > 0 ? "+" : "-");
-      e.p_W = Eigen::Vector3d(ports[k].centre.x() + side * ports[k].half_length, ports[k].centre.y(), 0.0);
+      e.p_W = Eigen::Vector3d(ports[k].centre.x() + side * ports[k].half_length,
+                              ports[k].centre.y(), 0.0);
       e.radius = spec_.electrode_radius;
       e.contact_resistance = spec_.contact_resistance;
     }
@@ -54,8 +54,14 @@ Eigen::MatrixXd CurrentBed::Resistance(const std::vector<CurrentPort>& ports,
   return r;
 }
 
-void SamplePort(const std::vector<CurrentPort>& ports, const Eigen::MatrixXd& r_cc, int port,
-                double t0, int64_t count, double rate, double noise, uint64_t rng_seed,
+void SamplePort(const std::vector<CurrentPort>& ports,
+                const Eigen::MatrixXd& r_cc,
+                int port,
+                double t0,
+                int64_t count,
+                double rate,
+                double noise,
+                uint64_t rng_seed,
                 const std::function<void(double, double, double)>& sample) {
   const Eigen::MatrixXd y = r_cc.inverse();
   Rng rng(rng_seed);

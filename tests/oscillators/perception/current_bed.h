@@ -4,11 +4,10 @@
 /// I = R_CC^-1 V (engine/coupling.h with current ports only: Y_CC = R_CC^-1, R_CC with the
 /// self-resistances, contact included, on the diagonal), sampled with Gaussian current noise.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "field/field_solver.h"
 #include "field/shape.h"
@@ -48,8 +47,14 @@ field::Shape Disc(const Eigen::Vector2d& c, double r);
 
 /// Samples port `port`'s drive voltage and current from t0 for `count` samples at `rate` [Hz]
 /// with R_CC fixed, calling sample(t, v, i); current noise `noise` [A] rms from `rng_seed`.
-void SamplePort(const std::vector<CurrentPort>& ports, const Eigen::MatrixXd& r_cc, int port,
-                double t0, int64_t count, double rate, double noise, uint64_t rng_seed,
+void SamplePort(const std::vector<CurrentPort>& ports,
+                const Eigen::MatrixXd& r_cc,
+                int port,
+                double t0,
+                int64_t count,
+                double rate,
+                double noise,
+                uint64_t rng_seed,
                 const std::function<void(double, double, double)>& sample);
 
 }  // namespace shoal::testbed

@@ -2,11 +2,11 @@
 // will call it, fed by the testbed.
 #include "oscillators/perception/device_perception.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <map>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/oscillators/perception/scenario.h"
 
@@ -70,7 +70,8 @@ TEST(DevicePerception, GivesCouplingSumNeighboursAndObstacleForEveryDevice) {
     EXPECT_TRUE(v.count("coupling_sum_ratio"));
     EXPECT_NEAR(v.at("total_gain").estimate, 1.16 + truth[i], 5e-3);
     // The self path recovered from k1 is the testbed's g_ii within its calibration error.
-    EXPECT_NEAR(models[i].self_path().self_gain, 1.16, 5 * models[i].self_path().self_gain_std_error);
+    EXPECT_NEAR(models[i].self_path().self_gain, 1.16,
+                5 * models[i].self_path().self_gain_std_error);
   }
 }
 

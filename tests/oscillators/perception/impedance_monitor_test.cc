@@ -2,9 +2,9 @@
 // whose current is written out here: i = v / R + y_01 v_1 + noise.
 #include "oscillators/perception/impedance_monitor.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -16,15 +16,19 @@ constexpr double kRate = 20000.0;  // samples/s
 constexpr int kWindow = 1000;      // 50 ms: 5 cycles at 100 Hz, 7.5 at 150 Hz
 
 struct Port {
-  double r = 5000.0;     // own resistance [ohm]
-  double y01 = 0.0;      // admittance from the other dipole [S]
-  double f1 = 150.0;     // its frequency [Hz]
-  double noise = 2e-7;   // [A] rms (1e-3 of the 2e-4 A own current)
+  double r = 5000.0;    // own resistance [ohm]
+  double y01 = 0.0;     // admittance from the other dipole [S]
+  double f1 = 150.0;    // its frequency [Hz]
+  double noise = 2e-7;  // [A] rms (1e-3 of the 2e-4 A own current)
 };
 
 // Feeds `windows` windows from sample index n0; returns the state after.
-void Feed(const ImpedanceMonitorSpec& spec, ImpedanceMonitorState& st, const Port& p, int64_t n0,
-          int windows, Rng& rng) {
+void Feed(const ImpedanceMonitorSpec& spec,
+          ImpedanceMonitorState& st,
+          const Port& p,
+          int64_t n0,
+          int windows,
+          Rng& rng) {
   for (int64_t n = n0; n < n0 + int64_t{windows} * kWindow; ++n) {
     const double t = n / kRate;
     const double v = std::sin(2 * M_PI * 100.0 * t);

@@ -1,10 +1,10 @@
 // The neighbour count from the coupling sum (oscillators/perception/neighbour_count.h).
 #include "oscillators/perception/neighbour_count.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 namespace shoal::osc::perception {
 namespace {

@@ -3,13 +3,15 @@
 //
 //   build/tests/oscillators/perception_study            # all sections, Markdown on stdout
 //   build/tests/oscillators/perception_study ratio      # one section (ratio, coupling_m,
-//       strength, noise, conditions, detection, beats, current)
+//       strength, noise, conditions, detection, beats, current, target, cost)
 //   build/tests/oscillators/perception_study --quick    # reduced seeds (the ctest smoke run)
 //
 // Truth comes from the forward models, never from the estimators: the oscillators' network
 // (fig:Coll), the testbed (tests/oscillators/perception/testbed.h: known gain matrix, the
 // engine's receiver chain, self-calibration and noise) and the current-mode bed (field
 // solves of a 2D tank, current_bed.h).
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,8 +20,6 @@
 #include <numeric>
 #include <string>
 #include <vector>
-
-#include <fmt/format.h>
 
 #include "common/random.h"
 #include "oscillators/network.h"
@@ -59,10 +59,14 @@ double Max(const std::vector<double>& v) {
 
 void SectionRatio() {
   std::printf("### Ratio estimator on the fig:Coll networks\n\n");
-  std::printf("`perception_study ratio`: eq:coupl121 with g^j = -0.01 - U[0, 3e-3) (j = i included, "
-              "alpha = 3.1, x0 in [0, 0.1]), %d networks per m, 3000 steps; the device's tracker "
-              "(horizon 64) on x^1 only. m_hat = G_hat / (e - 1.5e-3).\n\n", Seeds(20));
-  std::printf("| m | G (mean) | mean abs(G_hat - G)/abs(G) | valid | m_hat exact | mean abs(m_hat - m) |\n");
+  std::printf(
+      "`perception_study ratio`: eq:coupl121 with g^j = -0.01 - U[0, 3e-3) (j = i included, "
+      "alpha = 3.1, x0 in [0, 0.1]), %d networks per m, 3000 steps; the device's tracker "
+      "(horizon 64) on x^1 only. m_hat = G_hat / (e - 1.5e-3).\n\n",
+      Seeds(20));
+  std::printf(
+      "| m | G (mean) | mean abs(G_hat - G)/abs(G) | valid | m_hat exact | mean abs(m_hat - m) "
+      "|\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (int m : {2, 5, 10, 15, 20, 22, 25, 30}) {
     std::vector<double> err, g_truth, m_err;
@@ -101,8 +105,8 @@ void SectionRatio() {
       }
     }
     std::printf("| %d | %.4f | %s | %d/%d | %d/%d | %s |\n", m, Mean(g_truth),
-                err.empty() ? "-" : fmt::format("{:.1e}", Mean(err)).c_str(), valid, nets, exact, nets,
-                m_err.empty() ? "-" : fmt::format("{:.2f}", Mean(m_err)).c_str());
+                err.empty() ? "-" : fmt::format("{:.1e}", Mean(err)).c_str(), valid, nets, exact,
+                nets, m_err.empty() ? "-" : fmt::format("{:.2f}", Mean(m_err)).c_str());
   }
   std::printf("\n");
 }
@@ -111,13 +115,13 @@ void SectionRatio() {
 // Coupling-sum estimator in the testbed.
 
 struct Summary {
-  std::vector<double> mean_err;   // per device x seed: mean rel. error over the 2nd half
-  std::vector<double> ratio_err;  // same for the ratio estimator
-  std::vector<double> crb;        // reported std error / |G| at the end (fit and calibration)
-  std::vector<double> crb_fit;    // the fit's part
-  std::vector<double> final_rel;  // (G_hat - G)/|G| at the end
-  std::vector<double> m_abs;      // |m_hat - m| (uniform gains)
-  std::vector<double> scaled_err; // mean abs error / sum_j abs(g_ij)
+  std::vector<double> mean_err;    // per device x seed: mean rel. error over the 2nd half
+  std::vector<double> ratio_err;   // same for the ratio estimator
+  std::vector<double> crb;         // reported std error / |G| at the end (fit and calibration)
+  std::vector<double> crb_fit;     // the fit's part
+  std::vector<double> final_rel;   // (G_hat - G)/|G| at the end
+  std::vector<double> m_abs;       // |m_hat - m| (uniform gains)
+  std::vector<double> scaled_err;  // mean abs error / sum_j abs(g_ij)
   int m_exact = 0, m_total = 0;
   int invalid = 0;
 };
@@ -136,8 +140,8 @@ Summary RunSeeds(GroupScenario s, int seeds) {
       out.invalid += d.valid_at_end ? 0 : 1;
       out.scaled_err.push_back(d.mean_abs_error / d.abs_scale);
       if (s.uniform_gain != 0.0) {
-        const NeighbourEstimate nb = NeighboursFromCouplingSum(d.final_estimate, d.final_std_error,
-                                                               s.uniform_gain, 0.0);
+        const NeighbourEstimate nb =
+            NeighboursFromCouplingSum(d.final_estimate, d.final_std_error, s.uniform_gain, 0.0);
         out.m_abs.push_back(std::abs(nb.value - (s.m - 1)));
         out.m_exact += nb.count == s.m - 1 ? 1 : 0;
         ++out.m_total;
@@ -150,17 +154,21 @@ Summary RunSeeds(GroupScenario s, int seeds) {
 void SectionCouplingM() {
   const int seeds = Seeds(5);
   std::printf("### Coupling sum and neighbours against m\n\n");
-  std::printf("`perception_study coupling_m`: static groups, engine default chain (16 Hz high-pass, "
-              "gain 10, offset -7 mV, 5 mV noise, 12-bit ADC), 2 ms ticks with aligned clocks, "
-              "k2 = 0.2, alpha = 3.1, own path g_ii = 1.16, 2 s runs, error = mean over the second "
-              "second of abs(G_hat - G)/abs(G) per device; %d seeds. Uniform: every g_ij = 0.01, so "
-              "G = (m - 1) 0.01 and neighbours = G_hat / 0.01. Grid: devices on a grid of "
-              "ceil(sqrt m) columns, 0.15 m apart, g_ij = 0.05 (0.15/r)^2 cos 2theta (unequal row "
-              "sums, mixed signs; rows 0.12 m apart; its error is over sum_j abs(g_ij), since some G_i nearly cancel). CRB: the reported standard error over abs(G) (the Cramer-Rao bound "
-              "of the fit under the model); sd: the spread of the final estimates over seeds.\n\n",
-              seeds);
-  std::printf("| m | uniform: mean err | max err | CRB | sd | neighbours exact | ratio est. mean err "
-              "| grid: mean err / sum abs g | max | min abs(G)/sum abs g |\n");
+  std::printf(
+      "`perception_study coupling_m`: static groups, engine default chain (16 Hz high-pass, "
+      "gain 10, offset -7 mV, 5 mV noise, 12-bit ADC), 2 ms ticks with aligned clocks, "
+      "k2 = 0.2, alpha = 3.1, own path g_ii = 1.16, 2 s runs, error = mean over the second "
+      "second of abs(G_hat - G)/abs(G) per device; %d seeds. Uniform: every g_ij = 0.01, so "
+      "G = (m - 1) 0.01 and neighbours = G_hat / 0.01. Grid: devices on a grid of "
+      "ceil(sqrt m) columns, 0.15 m apart, g_ij = 0.05 (0.15/r)^2 cos 2theta (unequal row "
+      "sums, mixed signs; rows 0.12 m apart; its error is over sum_j abs(g_ij), since some G_i "
+      "nearly cancel). CRB: the reported standard error over abs(G) (the fit's Cramer-Rao bound "
+      "and the calibration's error of g_ii); sd: the spread of the final estimates over "
+      "devices and seeds.\n\n",
+      seeds);
+  std::printf(
+      "| m | uniform: mean err | max err | CRB | sd | neighbours exact | ratio est. mean err "
+      "| grid: mean err / sum abs g | max | min abs(G)/sum abs g |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (int m : {2, 3, 4, 6, 8, 10, 14, 20}) {
     GroupScenario u;
@@ -196,19 +204,23 @@ void SectionCouplingM() {
 void SectionStrength() {
   const int seeds = Seeds(5);
   std::printf("### Coupling strength, up to the loss of period two\n\n");
-  std::printf("`perception_study strength`: 6 devices, uniform gains g chosen so that c = k2 G "
-              "(k2 = 0.5, G = 5 g) spans the synchronised period-two range (-0.0909, 0.3173) "
-              "of the emission form at alpha = 3.1 and beyond; chain and noise as above; %d seeds. "
-              "`valid`: device-ticks of the second half with a valid estimate.\n\n", seeds);
-  std::printf("| c = k2 G | G | mean err | max err | CRB | invalid at end | ratio est. mean err |\n");
+  std::printf(
+      "`perception_study strength`: 6 devices, uniform gains g chosen so that c = k2 G "
+      "(k2 = 0.5, G = 5 g) spans the synchronised period-two range (-0.0909, 0.3173) "
+      "of the emission form at alpha = 3.1 and beyond; chain and noise as above; %d seeds. "
+      "`valid`: device-ticks of the second half with a valid estimate.\n\n",
+      seeds);
+  std::printf(
+      "| c = k2 G | G | mean err | max err | CRB | invalid at end | ratio est. mean err |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (double c : {-0.12, -0.08, -0.05, -0.02, 0.02, 0.05, 0.1, 0.2, 0.3, 0.35, 0.45}) {
     GroupScenario s;
     s.k2 = 0.5;
     s.uniform_gain = c / s.k2 / 5.0;
     const Summary r = RunSeeds(s, seeds);
-    std::printf("| %.2f | %.3f | %.4f | %.4f | %.1e | %d/%d | %.3f |\n", c, c / s.k2, Mean(r.mean_err),
-                Max(r.mean_err), Mean(r.crb), r.invalid, 6 * seeds, Mean(r.ratio_err));
+    std::printf("| %.2f | %.3f | %.4f | %.4f | %.1e | %d/%d | %.3f |\n", c, c / s.k2,
+                Mean(r.mean_err), Max(r.mean_err), Mean(r.crb), r.invalid, 6 * seeds,
+                Mean(r.ratio_err));
   }
   std::printf("\n");
 }
@@ -216,13 +228,17 @@ void SectionStrength() {
 void SectionNoise() {
   const int seeds = Seeds(10);
   std::printf("### Receiver noise\n\n");
-  std::printf("`perception_study noise`: 6 devices, uniform g_ij = 0.01 (G = 0.05), k2 = 0.2, "
-              "%d seeds. The scatter of the final estimates (sd of the relative error over devices and "
-              "seeds) against the bounds the estimator reports: the fit's Cramer-Rao bound, and with "
-              "it the calibration's (g_ii from 48 calibration samples); the mean final error is the "
-              "bias. ADC rounding alone (lsb 4.9 mV) acts as 1.4 mV rms.\n\n", seeds);
-  std::printf("| noise rms [mV] | mean err | max err | bound: fit | bound: fit + calibration | sd of final error "
-              "| mean final error (bias) | no ADC rounding: bound | sd | bias |\n");
+  std::printf(
+      "`perception_study noise`: 6 devices, uniform g_ij = 0.01 (G = 0.05), k2 = 0.2, "
+      "%d seeds. The scatter of the final estimates (sd of the relative error over devices and "
+      "seeds) against the bounds the estimator reports: the fit's Cramer-Rao bound, and with "
+      "it the calibration's (g_ii from 48 calibration samples); the mean final error is the "
+      "bias. ADC rounding alone (lsb 4.9 mV) acts as 1.4 mV rms.\n\n",
+      seeds);
+  std::printf(
+      "| noise rms [mV] | mean err | max err | bound: fit | bound: fit + calibration | sd of final "
+      "error "
+      "| mean final error (bias) | no ADC rounding: bound | sd | bias |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (double mv : {0.0, 1.0, 5.0, 20.0, 50.0, 100.0}) {
     GroupScenario s;
@@ -236,11 +252,13 @@ void SectionNoise() {
                 Mean(r.mean_err), Max(r.mean_err), Mean(r.crb_fit), Mean(r.crb), Sd(r.final_rel),
                 Mean(r.final_rel), Mean(q.crb), Sd(q.final_rel), Mean(q.final_rel));
   }
-  std::printf("\nThe paper's ratio estimator against the same noise, with an ideal chain (no "
-              "high-pass, symmetric gain, no offset, no ADC rounding; noise kept) where its model "
-              "holds, next to the coupling-sum estimator on the same runs (mean relative error over "
-              "the second half, and the sd of the final estimates):\n\n");
-  std::printf("| noise rms [mV] | ratio: mean err | coupling sum: mean err | coupling sum: sd final |\n");
+  std::printf(
+      "\nThe paper's ratio estimator against the same noise, with an ideal chain (no "
+      "high-pass, symmetric gain, no offset, no ADC rounding; noise kept) where its model "
+      "holds, next to the coupling-sum estimator on the same runs (mean relative error over "
+      "the second half, and the sd of the final estimates):\n\n");
+  std::printf(
+      "| noise rms [mV] | ratio: mean err | coupling sum: mean err | coupling sum: sd final |\n");
   std::printf("|---|---|---|---|\n");
   for (double mv : {0.0, 1.0, 5.0, 20.0, 50.0}) {
     GroupScenario s;
@@ -250,7 +268,8 @@ void SectionNoise() {
     s.ideal_chain_noise = true;
     s.noise = mv * 1e-3;
     const Summary r = RunSeeds(s, seeds);
-    std::printf("| %.0f | %.4f | %.4f | %.1e |\n", mv, Mean(r.ratio_err), Mean(r.mean_err), Sd(r.final_rel));
+    std::printf("| %.0f | %.4f | %.4f | %.1e |\n", mv, Mean(r.ratio_err), Mean(r.mean_err),
+                Sd(r.final_rel));
   }
   std::printf("\n");
 }
@@ -258,12 +277,16 @@ void SectionNoise() {
 void SectionConditions() {
   const int seeds = Seeds(5);
   std::printf("### Where the coupling estimate holds: k2, clock phases, partner timing model\n\n");
-  std::printf("`perception_study conditions`: 6 devices on the 3 x 2 grid, default chain, %d seeds; "
-              "`phases`: start phases uniform in [0, spread) periods (0: aligned clocks); x0 = 0.1 "
-              "for all. Max over devices and seeds of the mean absolute error (second half) over "
-              "sum_j abs(g_ij) (some G_i of this grid nearly cancel: relative errors would say "
-              "nothing); the ratio estimator's mean relative error in brackets.\n\n", seeds);
-  std::printf("| k2 | phases 0, aligned model | phases 0.05 | phases 0.3 | phases 1 | phases 1, uniform-lag model |\n");
+  std::printf(
+      "`perception_study conditions`: 6 devices on the 3 x 2 grid, default chain, %d seeds; "
+      "`phases`: start phases uniform in [0, spread) periods (0: aligned clocks); x0 = 0.1 "
+      "for all. Max over devices and seeds of the mean absolute error (second half) over "
+      "sum_j abs(g_ij) (some G_i of this grid nearly cancel: relative errors would say "
+      "nothing); the ratio estimator's mean relative error in brackets.\n\n",
+      seeds);
+  std::printf(
+      "| k2 | phases 0, aligned model | phases 0.05 | phases 0.3 | phases 1 | phases 1, "
+      "uniform-lag model |\n");
   std::printf("|---|---|---|---|---|---|\n");
   for (double k2 : {0.0, 0.1, 0.2, 0.5, 0.7, -0.3}) {
     std::printf("| %.1f |", k2);
@@ -313,12 +336,14 @@ std::vector<Stream> Record(const TestbedSpec& spec, double duration) {
 void SectionDetection() {
   const int seeds = Seeds(10);
   std::printf("### Change detection: detection against false alarms\n\n");
-  std::printf("`perception_study detection`: 6 devices (3 x 2 grid, k2 = 0.2, default chain, 5 mV); "
-              "CUSUM designed for a 0.1%% change of T = g_ii + G (training 256 ticks). False alarms: "
-              "%d static runs of 20 s (6 devices, ~1.2e5 device-ticks per run, re-training after each "
-              "alarm). Detection: a step at t = 1 s of the own path g_ii (an object next to every "
-              "device) or of every partner gain (the group contracting), detected within 50 ticks "
-              "(0.1 s) and not before; %d runs per size.\n\n", seeds, seeds);
+  std::printf(
+      "`perception_study detection`: 6 devices (3 x 2 grid, k2 = 0.2, default chain, 5 mV); "
+      "CUSUM designed for a 0.1%% change of T = g_ii + G (training 256 ticks). False alarms: "
+      "%d static runs of 20 s (6 devices, ~1.2e5 device-ticks per run, re-training after each "
+      "alarm). Detection: a step at t = 1 s of the own path g_ii (an object next to every "
+      "device) or of every partner gain (the group contracting), detected within 50 ticks "
+      "(0.1 s) and not before; %d runs per size.\n\n",
+      seeds, seeds);
   const double intervals[] = {1e2, 1e3, 1e4, 1e5, 1e6};
   // False alarms.
   std::vector<double> fa(5, 0.0);
@@ -335,7 +360,8 @@ void SectionDetection() {
         cd.relative_shift = 1e-3;
         cd.false_alarm_interval = intervals[c];
         ChangeDetectorState ds;
-        for (size_t n = 0; n < st.t.size(); ++n) StepChangeDetector(cd, ds, st.t[n], st.u[n], st.w[n]);
+        for (size_t n = 0; n < st.t.size(); ++n)
+          StepChangeDetector(cd, ds, st.t[n], st.u[n], st.w[n]);
         fa[c] += static_cast<double>(ds.alarms);
       }
     }
@@ -346,8 +372,9 @@ void SectionDetection() {
     bool self;
     double size;
   };
-  const Case cases[] = {{"g_ii +0.03%", true, 3e-4}, {"g_ii +0.1%", true, 1e-3}, {"g_ii +0.3%", true, 3e-3},
-                        {"g_ii -0.3%", true, -3e-3}, {"g_ij +3%", false, 0.03}, {"g_ij +10%", false, 0.1}};
+  const Case cases[] = {{"g_ii +0.03%", true, 3e-4}, {"g_ii +0.1%", true, 1e-3},
+                        {"g_ii +0.3%", true, 3e-3},  {"g_ii -0.3%", true, -3e-3},
+                        {"g_ij +3%", false, 0.03},   {"g_ij +10%", false, 0.1}};
   std::vector<std::vector<double>> pd(std::size(cases), std::vector<double>(5, 0.0));
   std::vector<double> relative_t(std::size(cases), 0.0);
   int trials = 0;
@@ -400,9 +427,12 @@ void SectionDetection() {
     for (size_t ci = 0; ci < std::size(cases); ++ci) std::printf(" %.2f |", pd[ci][c] / trials);
     std::printf("\n");
   }
-  std::printf("\nDesigned: %.2f false alarms per 1e5 ticks at 1e5; %.0f device-ticks observed. "
-              "Mean relative change of T per case:", 1.0, device_ticks);
-  for (size_t ci = 0; ci < std::size(cases); ++ci) std::printf(" %s %.2e;", cases[ci].name, relative_t[ci]);
+  std::printf(
+      "\nDesigned: %.2f false alarms per 1e5 ticks at 1e5; %.0f device-ticks observed. "
+      "Mean relative change of T per case:",
+      1.0, device_ticks);
+  for (size_t ci = 0; ci < std::size(cases); ++ci)
+    std::printf(" %s %.2e;", cases[ci].name, relative_t[ci]);
   std::printf("\n\n");
 }
 
@@ -412,12 +442,16 @@ void SectionDetection() {
 void SectionBeats() {
   const int seeds = Seeds(5);
   std::printf("### Other clocks from desynchronisation beats (k2 = 0)\n\n");
-  std::printf("`perception_study beats`: devices in a row 0.15 m apart along the dipoles' axis "
-              "(g_0j = 0.05 (0.15/r)^2), k2 = 0, clocks offset by the listed Hz from device 0, start "
-              "phases random; device 0 analyses 60 s (window 51.2 s, one analysis at the end); %d "
-              "seeds per row. `count ok`: number of lines = m - 1; errors over the lines found.\n\n", seeds);
-  std::printf("| m | offsets [Hz] | noise [mV] | count ok | mean abs offset error [Hz] | mean abs gain error (rel.) "
-              "| sign ok |\n|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "`perception_study beats`: devices in a row 0.15 m apart along the dipoles' axis "
+      "(g_0j = 0.05 (0.15/r)^2), k2 = 0, clocks offset by the listed Hz from device 0, start "
+      "phases random; device 0 analyses 60 s (window 51.2 s, one analysis at the end); %d "
+      "seeds per row. `count ok`: number of lines = m - 1; errors over the lines found.\n\n",
+      seeds);
+  std::printf(
+      "| m | offsets [Hz] | noise [mV] | count ok | mean abs offset error [Hz] | mean abs gain "
+      "error (rel.) "
+      "| sign ok |\n|---|---|---|---|---|---|---|\n");
   struct Row {
     std::vector<double> offsets;
     double noise;
@@ -463,18 +497,21 @@ void SectionBeats() {
         // Match to the nearest true |offset|.
         int best = 1;
         for (int j = 1; j < m; ++j) {
-          if (std::abs(std::abs(row.offsets[j]) - l.offset) < std::abs(std::abs(row.offsets[best]) - l.offset)) best = j;
+          if (std::abs(std::abs(row.offsets[j]) - l.offset) <
+              std::abs(std::abs(row.offsets[best]) - l.offset))
+            best = j;
         }
         off_err.push_back(std::abs(std::abs(row.offsets[best]) - l.offset));
-        gain_err.push_back(std::abs(l.gain - std::abs(spec.g(0, best))) / std::abs(spec.g(0, best)));
+        gain_err.push_back(std::abs(l.gain - std::abs(spec.g(0, best))) /
+                           std::abs(spec.g(0, best)));
         sign_ok += l.faster == (row.offsets[best] > 0) ? 1 : 0;
         ++lines_total;
       }
     }
     std::string offs;
     for (int i = 1; i < m; ++i) offs += fmt::format("{}{:+.2f}", i > 1 ? ", " : "", row.offsets[i]);
-    std::printf("| %d | %s | %.0f | %d/%d | %.4f | %.3f | %d/%d |\n", m, offs.c_str(), row.noise, ok, seeds,
-                Mean(off_err), Mean(gain_err), sign_ok, lines_total);
+    std::printf("| %d | %s | %.0f | %d/%d | %.4f | %.3f | %d/%d |\n", m, offs.c_str(), row.noise,
+                ok, seeds, Mean(off_err), Mean(gain_err), sign_ok, lines_total);
   }
   std::printf("\n");
 }
@@ -485,13 +522,15 @@ void SectionBeats() {
 void SectionCurrent() {
   const int seeds = Seeds(5);
   std::printf("### Current mode: object or dipole\n\n");
-  std::printf("`perception_study current`: 2D tank 0.6 x 0.3 m (0.3 m deep, 0.05 S/m, 5 mm cells, "
-              "field solves), dipole D0 (7.5 cm, 100 Hz, 1 V) at (-0.1, 0) sensing, 20 kHz sampling, "
-              "50 ms windows, current noise 1e-3 of its amplitude rms; D1 (150 Hz or 100 Hz, 1 V) "
-              "starts 0.3 m away. After 20 training windows the geometry changes once: an insulating "
-              "disc enters (radius, distance of its edge from D0's axis) or D1 moves closer. %d "
-              "noise seeds per row; detection within 5 windows; class by the monitor's rule "
-              "(interference, or abs(dZ/Z) >= 5%%).\n\n", seeds);
+  std::printf(
+      "`perception_study current`: 2D tank 0.6 x 0.3 m (0.3 m deep, 0.05 S/m, 5 mm cells, "
+      "field solves), dipole D0 (7.5 cm, 100 Hz, 1 V) at (-0.1, 0) sensing, 20 kHz sampling, "
+      "50 ms windows, current noise 1e-3 of its amplitude rms; D1 (150 Hz or 100 Hz, 1 V) "
+      "starts 0.3 m away. After 20 training windows the geometry changes once: an insulating "
+      "disc enters (radius, distance of its edge from D0's axis) or D1 moves closer. %d "
+      "noise seeds per row; detection within 5 windows; class by the monitor's rule "
+      "(interference, or abs(dZ/Z) >= 5%%).\n\n",
+      seeds);
   CurrentBed bed{CurrentBedSpec{}};
   std::vector<CurrentPort> base(2);
   base[0].centre = {-0.1, 0.0};
@@ -504,16 +543,15 @@ void SectionCurrent() {
     bool dipole;
     double a, b;  // disc: radius, edge distance; dipole: distance, frequency
   };
-  std::vector<Case> cases = {{"disc r 2 cm at 2 cm", false, 0.02, 0.02},
-                             {"disc r 2 cm at 5 cm", false, 0.02, 0.05},
-                             {"disc r 2 cm at 10 cm", false, 0.02, 0.10},
-                             {"disc r 5 cm at 5 cm", false, 0.05, 0.05},
-                             {"D1 150 Hz to 0.15 m", true, 0.15, 150.0},
-                             {"D1 150 Hz to 0.10 m", true, 0.10, 150.0},
-                             {"D1 150 Hz to 0.25 m", true, 0.25, 150.0},
-                             {"D1 100 Hz to 0.15 m", true, 0.15, 100.0},
-                             {"D1 100 Hz to 0.10 m", true, 0.10, 100.0}};
-  std::printf("| change | abs(dZ_own/Z) | dZ_rms/Z | q after | detected | called object | called dipole |\n");
+  std::vector<Case> cases = {
+      {"disc r 2 cm at 2 cm", false, 0.02, 0.02},  {"disc r 2 cm at 5 cm", false, 0.02, 0.05},
+      {"disc r 2 cm at 10 cm", false, 0.02, 0.10}, {"disc r 5 cm at 5 cm", false, 0.05, 0.05},
+      {"D1 150 Hz to 0.15 m", true, 0.15, 150.0},  {"D1 150 Hz to 0.10 m", true, 0.10, 150.0},
+      {"D1 150 Hz to 0.25 m", true, 0.25, 150.0},  {"D1 100 Hz to 0.15 m", true, 0.15, 100.0},
+      {"D1 100 Hz to 0.10 m", true, 0.10, 100.0}};
+  std::printf(
+      "| change | abs(dZ_own/Z) | dZ_rms/Z | q after | detected | called object | called dipole "
+      "|\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   const double rate = 20000.0;
   const int per_window = 1000;
@@ -567,10 +605,72 @@ void SectionCurrent() {
       dz_own = std::abs(z1_own / z0_own - 1);
       dz_rms = z1_rms / z0_rms - 1;
     }
-    std::printf("| %s | %.2e | %+.2e | %.3f | %d/%d | %d | %d |\n", c.name.c_str(), dz_own, dz_rms, q_after,
-                detected, seeds, object, dipole);
+    std::printf("| %s | %.2e | %+.2e | %.3f | %d/%d | %d | %d |\n", c.name.c_str(), dz_own, dz_rms,
+                q_after, detected, seeds, object, dipole);
   }
   (void)r0;
+  std::printf("\n");
+}
+
+void SectionTarget() {
+  std::printf("### The engine-phase target on the testbed\n\n");
+  std::printf(
+      "`perception_study target`: six static devices on a 3 x 2 grid 0.15 m apart "
+      "(G_i = 0.0185 at the corners, 0.05 in the middle), own path 1.16, k2 = 0.7, default "
+      "chain with 5 mV noise, aligned clocks; mean relative error of G_i over the second "
+      "half of a 2 s run (1000 ticks).\n\n| seed | worst device | mean over devices "
+      "|\n|---|---|---|\n");
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    GroupScenario s;
+    s.k2 = 0.7;
+    s.row_spacing = 0.15;
+    s.seed = seed;
+    const GroupOutcome o = RunGroup(s);
+    std::printf("| %llu | %.4f | %.4f |\n", static_cast<unsigned long long>(seed), o.max_error(),
+                o.mean_error());
+  }
+  // What one device's calibration gives and what the timing model assumes.
+  GroupScenario s;
+  Testbed tb(ScenarioSpec(s));
+  const SelfPath p =
+      SelfPathFromSignK1(tb.Replay(0), tb.calibration(0).k1_positive, tb.calibration(0).k1_negative,
+                         tb.calibration(0).residual_rms);
+  const ReceiverReplicaModel rm(tb.ReplicaSpec(0));
+  std::printf(
+      "\nDevice 0's self-calibration (seed 1): k1_+ = %.4f, k1_- = %.4f, residual rms %.2e; "
+      "recovered g_ii = %.5f +- %.1e (truth 1.16), offset b = %.3e (truth %.3e). Partner lag "
+      "factor kappa: %.3f for a partner ticking a whole period (minus 1%%) before the read, "
+      "%.3f averaged over a uniform lag.\n\n",
+      tb.calibration(0).k1_positive, tb.calibration(0).k1_negative, tb.calibration(0).residual_rms,
+      p.self_gain, p.self_gain_std_error, p.offset, tb.offset_map_units(0),
+      PartnerLagFactor(rm, 0.99 * rm.spec().period), UniformLagFactor(rm));
+}
+
+void SectionCost() {
+  std::printf("### State sizes\n\n");
+  std::printf(
+      "`perception_study cost`: sizeof of each estimator's state on this build (doubles; a "
+      "float port halves the arrays), and the beat analyser's ring buffer with the default "
+      "window.\n\n| state | bytes |\n|---|---|\n");
+  std::printf("| PeriodTwoTrackerState | %zu |\n", sizeof(PeriodTwoTrackerState));
+  std::printf("| RatioEstimatorState | %zu |\n", sizeof(RatioEstimatorState));
+  std::printf("| ReceiverReplicaState | %zu |\n", sizeof(ReceiverReplicaState));
+  std::printf("| CouplingEstimatorState (replica included) | %zu |\n",
+              sizeof(CouplingEstimatorState));
+  std::printf("| ChangeDetectorState | %zu |\n", sizeof(ChangeDetectorState));
+  std::printf("| ImpedanceMonitorState | %zu |\n", sizeof(ImpedanceMonitorState));
+  const BeatAnalyzerModel bm{BeatAnalyzerSpec{}};
+  const BeatAnalyzerState bs = MakeBeatAnalyzerState(bm);
+  std::printf("| BeatAnalyzerState + ring (%d envelope samples) | %zu |\n", bm.spec().window,
+              sizeof(BeatAnalyzerState) + bs.ring.size() * sizeof(double) +
+                  bs.lines.capacity() * sizeof(BeatLine));
+  const BeatAnalyzerWorkspace ws(bm);
+  std::printf("| BeatAnalyzerWorkspace (analysis scratch) | %zu |\n",
+              ws.fft.size() * sizeof(std::complex<double>) +
+                  (ws.residual.size() + ws.power.size() + ws.band.capacity() + ws.tmpl.size() +
+                   ws.centred.size() + ws.template_mean.size()) *
+                      sizeof(double) +
+                  static_cast<size_t>(ws.templates.size()) * sizeof(double));
   std::printf("\n");
 }
 
@@ -598,5 +698,7 @@ int main(int argc, char** argv) {
   if (want("detection")) SectionDetection();
   if (want("beats")) SectionBeats();
   if (want("current")) SectionCurrent();
+  if (want("target")) SectionTarget();
+  if (want("cost")) SectionCost();
   return 0;
 }

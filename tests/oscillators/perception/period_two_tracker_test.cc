@@ -2,9 +2,9 @@
 // series whose orbit is known.
 #include "oscillators/perception/period_two_tracker.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "common/random.h"

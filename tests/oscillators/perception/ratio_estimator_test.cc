@@ -2,10 +2,10 @@
 // fig:Coll (oscillators/network.h: random gains g^j = e - Random(), eq:couplingTermRandom).
 #include "oscillators/perception/ratio_estimator.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <numeric>
-
-#include <gtest/gtest.h>
 
 #include "common/error.h"
 #include "common/random.h"

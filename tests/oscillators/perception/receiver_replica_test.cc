@@ -2,9 +2,9 @@
 // engine's high-pass filter (engine/hardware_chain.h) and the closed-form square-wave response.
 #include "oscillators/perception/receiver_replica.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "common/random.h"
@@ -14,7 +14,8 @@ namespace shoal::osc::perception {
 namespace {
 
 // Drives the engine's HighPassFilter with the same pulses and returns the output at each read.
-std::vector<double> EngineReads(const ReceiverReplicaSpec& r, const std::vector<double>& ticks,
+std::vector<double> EngineReads(const ReceiverReplicaSpec& r,
+                                const std::vector<double>& ticks,
                                 const std::vector<double>& e) {
   engine::HighPassFilter hp(r.highpass_cutoff);
   std::vector<double> out;

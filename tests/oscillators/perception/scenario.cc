@@ -71,7 +71,9 @@ TestbedSpec ScenarioSpec(const GroupScenario& s) {
   return spec;
 }
 
-CouplingEstimatorSpec EstimatorFor(const Testbed& tb, int i, osc::perception::PartnerTiming timing,
+CouplingEstimatorSpec EstimatorFor(const Testbed& tb,
+                                   int i,
+                                   osc::perception::PartnerTiming timing,
                                    double horizon) {
   CouplingEstimatorSpec es;
   es.receiver = tb.ReplicaSpec(i);

@@ -3,9 +3,9 @@
 // g_ii is set (engine/self_calibration.h through the testbed).
 #include "oscillators/perception/self_path.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "tests/oscillators/perception/testbed_defaults.h"

@@ -2,10 +2,10 @@
 // against iterated maps and networks (oscillators/network.h) and the paper's values.
 #include "oscillators/perception/sync_orbit.h"
 
-#include <cmath>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "common/error.h"
 #include "common/random.h"

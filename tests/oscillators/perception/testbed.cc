@@ -90,8 +90,7 @@ osc::perception::ReceiverReplicaSpec Testbed::ReplicaSpec(int i) const {
   r.highpass_cutoff = d.spec.hw.receiver.highpass_cutoff;
   r.gain_positive = d.spec.hw.receiver.gain_positive;
   r.gain_negative = d.spec.hw.receiver.gain_negative;
-  r.saturation =
-      std::min(d.spec.hw.receiver.input_range, d.spec.hw.receiver.adc_range) / d.s;
+  r.saturation = std::min(d.spec.hw.receiver.input_range, d.spec.hw.receiver.adc_range) / d.s;
   return r;
 }
 
@@ -182,8 +181,8 @@ void Testbed::Run(double t_end, const std::function<void(const TestbedTick&)>& o
       rec.total_gain = sum + g_(who, who);
       const double next = osc::DeviceUpdate(d.map, d.x, d.e, s.value);
       if (!std::isfinite(next) || std::abs(next) > 1e3) {
-        throw NumericalError("testbed: device " + std::to_string(who) + " diverged at t = " +
-                             std::to_string(best));
+        throw NumericalError("testbed: device " + std::to_string(who) +
+                             " diverged at t = " + std::to_string(best));
       }
       d.x = next;
       if (observer) observer(rec);

@@ -14,13 +14,12 @@
 /// so g is exactly the engine's `gain` of couplings.csv. The truth of `coupling_sum` is
 /// sum_{j != i} g_ij over the emitting devices.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "engine/hardware_chain.h"
 #include "engine/scene_spec.h"
@@ -33,7 +32,7 @@ namespace shoal::testbed {
 
 /// One device of the testbed.
 struct TestbedDevice {
-  osc::DeviceSpec map;            ///< alpha, k2; k1 from the self-calibration when `calibrate`
+  osc::DeviceSpec map;  ///< alpha, k2; k1 from the self-calibration when `calibrate`
   double x0 = 0.1;
   double period = 2e-3;           ///< [s]
   double frequency_offset = 0.0;  ///< [Hz]
@@ -46,7 +45,7 @@ struct TestbedDevice {
   engine::CalibrationStrategy strategy = engine::CalibrationStrategy::kSign;
   int calibration_steps = 64, calibration_discard = 16;
   bool emit = true;
-  double on_time = 0.0;           ///< [s] ticks from the first clock tick >= on_time
+  double on_time = 0.0;  ///< [s] ticks from the first clock tick >= on_time
 };
 
 /// A change of the gain matrix at `time` (obstacle, move).
@@ -57,8 +56,8 @@ struct GainStep {
 
 struct TestbedSpec {
   std::vector<TestbedDevice> devices;
-  Eigen::MatrixXd g;             ///< m x m small-signal gains, g(i, i) = own path
-  std::vector<GainStep> steps;   ///< in time order
+  Eigen::MatrixXd g;            ///< m x m small-signal gains, g(i, i) = own path
+  std::vector<GainStep> steps;  ///< in time order
   uint64_t seed = 1;
 };
 

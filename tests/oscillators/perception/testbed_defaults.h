@@ -3,9 +3,8 @@
 /// 16 Hz high-pass, amplifier gain 10, offset -7 mV, 12-bit ADC over +-10 V, 5 mV noise,
 /// 2 ms ticks read 0.1 ms after the tick), alpha = 3.1, x0 = 0.1.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "tests/oscillators/perception/testbed.h"
 
@@ -39,8 +38,10 @@ inline TestbedDevice IdealDevice(double k2 = 0.0) {
 ///   g_ij = g_near (r_near / r_ij)^2 cos(2 theta_ij),   g_ii = self_gain,
 /// theta the angle of p_j - p_i to the dipole axis. The testbed only needs *some* matrix with
 /// mixed signs and unequal row sums as a field solve gives; this one has the sheet's falloff.
-inline Eigen::MatrixXd DipoleSheetGains(const std::vector<Eigen::Vector2d>& p, double self_gain,
-                                        double g_near, double r_near) {
+inline Eigen::MatrixXd DipoleSheetGains(const std::vector<Eigen::Vector2d>& p,
+                                        double self_gain,
+                                        double g_near,
+                                        double r_near) {
   const int m = static_cast<int>(p.size());
   Eigen::MatrixXd g(m, m);
   for (int i = 0; i < m; ++i) {
@@ -60,7 +61,9 @@ inline Eigen::MatrixXd DipoleSheetGains(const std::vector<Eigen::Vector2d>& p, d
 
 /// m positions on a grid of `columns` columns, `spacing` apart along x and `row_spacing`
 /// (default: the same) along y [m], centred.
-inline std::vector<Eigen::Vector2d> GridPositions(int m, int columns, double spacing,
+inline std::vector<Eigen::Vector2d> GridPositions(int m,
+                                                  int columns,
+                                                  double spacing,
                                                   double row_spacing = 0.0) {
   if (row_spacing <= 0.0) row_spacing = spacing;
   std::vector<Eigen::Vector2d> p;
