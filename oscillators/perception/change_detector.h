@@ -18,7 +18,8 @@
 /// relative change of T between the two training fits.
 /// Assumptions: white Gaussian eps (the chain's noise; correlated model errors raise the
 /// false-alarm rate, measured in docs/perception.md), T0 != 0.
-/// Cost per tick: ~15 flops armed, ~12 training; Read is free. State ~120 B.
+/// Cost per tick: ~15 flops armed, ~12 training; Read is free. State 176 B (perception_study
+/// cost).
 
 #include <cstdint>
 #include <string_view>

@@ -22,7 +22,7 @@
 /// docs/perception.md measures them.
 ///
 /// Cost per tick: the replica (<= 3 exp) + ~25 flops; Read: ~30 flops, 1 sqrt, 2 divisions.
-/// State: replica (32 B) + 8 sums + counters (~112 B in double).
+/// State: replica (32 B) + 7 sums, 2 counters, the last regressor (120 B in double).
 
 #include <cstdint>
 #include <string_view>

@@ -24,7 +24,8 @@
 /// Classification at an alarm: "dipole" when q rose or |dZ/Z| >= dipole_level (the paper:
 /// dipoles change the impedance more than dielectric objects), else "object". After an alarm
 /// the monitor re-trains.
-/// Cost per sample: 2 sin/cos (or a rotation), ~20 flops; per window ~40 flops; state ~200 B.
+/// Cost per sample: 1 sin/cos pair (or a rotation), ~20 flops; per window ~40 flops; state
+/// 288 B.
 
 #include <cstdint>
 #include <string_view>

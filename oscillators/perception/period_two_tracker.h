@@ -9,7 +9,7 @@
 ///   - each phase has at least `min_samples` samples,
 ///   - |M_0 - M_1| >= min_separation (not a fixed point),
 ///   - max(s_0, s_1) <= max_spread * |M_0 - M_1| (each phase repeats: not period 4, 8, chaos).
-/// Cost per tick: 2 divisions, ~10 flops; state: 7 numbers (56 bytes in double).
+/// Cost per tick: 2 divisions, ~10 flops; state 72 B (6 doubles, 3 counters).
 
 #include <cstdint>
 #include <string_view>

@@ -13,7 +13,7 @@
 /// with equal amplitudes (equal row sums of the gain matrix), an ideal receiver chain (no
 /// high-pass droop, symmetric gain), and c inside StablePeriodTwoCouplings. The ratio is
 /// scale-free: a gain error on x does not matter in the ratio-only form.
-/// Cost per tick: the tracker's (~10 flops, 2 divisions) plus one division for R; state 64 B.
+/// Cost per tick: the tracker's (~10 flops, 2 divisions) plus one division for R; state 72 B.
 
 #include <string_view>
 
