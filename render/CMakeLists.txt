@@ -4,9 +4,11 @@ add_library(shoal_render
   animation.cc
   bifurcation_plot.cc
   canvas.cc
+  color_range.cc
   color_scale.cc
   colormap.cc
   field_map.cc
+  field_map_layout.cc
   font_atlas.cc
   image.cc
   line_plot.cc
@@ -25,6 +27,7 @@ add_library(shoal_render
   internal/axes.cc
   internal/colorbar.cc
   internal/gpu_state.cc
+  internal/map_overlay.cc
   internal/mesh.cc
   internal/osmesa_context.cc
   internal/viridis_table.cc

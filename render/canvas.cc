@@ -308,6 +308,8 @@ TextExtent Canvas::MeasureText(std::string_view utf8, int px) {
   return renderer_.font().Measure(utf8, px);
 }
 
+FontAtlas& Canvas::font() { return renderer_.font(); }
+
 void Canvas::Text(double x, double y, std::string_view utf8, int px, Color c, HAlign h, VAlign v,
                   bool rotate90) {
   FontAtlas& font = renderer_.font();

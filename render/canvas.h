@@ -94,6 +94,8 @@ class Canvas {
             VAlign v = VAlign::kBaseline, bool rotate90 = false);
   /// Extent of text at `px` (see FontAtlas::Measure).
   TextExtent MeasureText(std::string_view utf8, int px);
+  /// The font all text is drawn with (for layouts measured before drawing).
+  FontAtlas& font();
 
   // ---- Images ----
   /// A colour-mapped scalar image filling [x0, x1] x [y0, y1] px. `t` holds nx*ny colour-map

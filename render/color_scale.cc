@@ -96,11 +96,12 @@ double ColorScale::Backward(double s) const {
 
 double ColorScale::Normalize(double v) const {
   if (std::isnan(v)) return v;
-  const double t = (Forward(v) - s0_) / (s1_ - s0_);
+  // Halves: exact scaling that keeps linear ranges beyond 1.8e308 wide finite.
+  const double t = (0.5 * Forward(v) - 0.5 * s0_) / (0.5 * s1_ - 0.5 * s0_);
   return std::clamp(t, 0.0, 1.0);
 }
 
-double ColorScale::Value(double t) const { return Backward(s0_ + t * (s1_ - s0_)); }
+double ColorScale::Value(double t) const { return Backward((1 - t) * s0_ + t * s1_); }
 
 ColorScale ColorScale::Fit(ScaleKind kind, std::span<const double> values, bool symmetric,
                            int decades) {

@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "render/internal/axes.h"
 #include "render/internal/colorbar.h"
+#include "render/internal/map_overlay.h"
 #include "render/marching_squares.h"
 #include "render/ticks.h"
 
@@ -21,80 +22,6 @@ std::string Fmt(const char* fmt, double v) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), fmt, v);
   return buf;
-}
-
-std::string DefaultTitle(const SliceScene& scene, const FieldMapOptions& o) {
-  const QuantityInfo& q = Info(o.quantity);
-  std::string t = scene.name.empty() ? "" : scene.name + " — ";
-  return t + q.symbol + " (" + q.title + "), t = " + Fmt("%.3f", scene.time) + " s";
-}
-
-// The round length in cm for a scale bar about `target` metres long.
-double ScaleBarLength(double target) {
-  const double cm = target * 100;
-  const double d = std::pow(10.0, std::floor(std::log10(cm)));
-  double best = d;
-  for (double m : {1.0, 2.0, 5.0}) {
-    if (m * d <= cm) best = m * d;
-  }
-  return best / 100;
-}
-
-void DrawBodies(Canvas& c, const FieldMapLayout& L, const SliceScene& scene, const Style& s) {
-  for (const BodySection& b : scene.bodies) {
-    if (b.outline.size() < 3) {
-      throw InputError("body '" + b.name + "': cross-section outline has " +
-                       std::to_string(b.outline.size()) + " points; need >= 3");
-    }
-    std::vector<Vec2> px;
-    px.reserve(b.outline.size());
-    for (const auto& p : b.outline) px.push_back(L.ToPixel(p[0], p[1]));
-    if (b.kind == BodyKind::kAuv) {
-      c.FillPolygon(px, Color::Hex(0x3b3b3b));
-      c.Polyline(px, s.line_w, Color::Hex(0xffffff), true);
-    } else {
-      c.FillPolygon(px, Color{1, 1, 1, 0.35f});
-      c.HatchPolygon(px, std::max(6.0, s.tick_px * 0.55), 1.2, Ink());
-      c.Polyline(px, s.line_w * 1.4, Ink(), true);
-    }
-  }
-}
-
-void DrawElectrodes(Canvas& c, const FieldMapLayout& L, const SliceScene& scene, const Style& s) {
-  const double r = std::max(5.0, s.tick_px * 0.5);
-  for (const ElectrodeMark& e : scene.electrodes) {
-    const Vec2 p = L.ToPixel(e.position[0], e.position[1]);
-    const bool plus = e.sign > 0;
-    c.FillCircle(p, r + 1.5, Color::Hex(0xffffff));
-    c.FillCircle(p, r, plus ? Color::Hex(0xc0392b) : Color::Hex(0x1f4e9c));
-    const double a = r * 0.55, w = std::max(1.5, r * 0.28);
-    c.Line({p.x - a, p.y}, {p.x + a, p.y}, w, Color::Hex(0xffffff));
-    if (plus) c.Line({p.x, p.y - a}, {p.x, p.y + a}, w, Color::Hex(0xffffff));
-  }
-  // Labels after all markers so that no marker covers a label; one label per device at its
-  // first electrode, placed above-right.
-  std::vector<std::string> done;
-  for (const ElectrodeMark& e : scene.electrodes) {
-    if (e.device.empty() || std::find(done.begin(), done.end(), e.device) != done.end()) continue;
-    done.push_back(e.device);
-    const Vec2 p = L.ToPixel(e.position[0], e.position[1]);
-    internal::HaloText(c, p.x + r + 3, p.y - r - 1, e.device, s.tick_px, Ink(), Color::Hex(0xffffff),
-                       HAlign::kLeft, VAlign::kBottom);
-  }
-}
-
-void DrawScaleBar(Canvas& c, const FieldMapLayout& L, const Style& s) {
-  const double len = ScaleBarLength(0.2 * (L.u1 - L.u0));
-  const double px_per_m = (L.plot_x1 - L.plot_x0) / (L.u1 - L.u0);
-  const double bar = len * px_per_m;
-  const double pad = 6, h = std::max(4.0, s.tick_px * 0.3);
-  const double x0 = std::round(L.plot_x0 + 12), y1 = std::round(L.plot_y1 - 12);
-  const std::string label = FormatTick(len * 100, len * 100 < 1 ? 0.1 : 1) + " cm";
-  const double box_h = h + s.tick_px * 1.4 + 2 * pad;
-  c.FillRect(x0, y1 - box_h, x0 + bar + 2 * pad, y1, Color{1, 1, 1, 0.8f});
-  c.FillRect(x0 + pad, y1 - pad - h, x0 + pad + bar, y1 - pad, Ink());
-  c.Text(x0 + pad + 0.5 * bar, y1 - pad - h - 3, label, s.tick_px, Ink(), HAlign::kCenter,
-         VAlign::kBottom);
 }
 
 void DrawArrows(Canvas& c, const FieldMapLayout& L, const VectorField2D& e, int spacing) {
@@ -184,78 +111,49 @@ void DrawFieldLines(Canvas& c, const FieldMapLayout& L, const VectorField2D& e,
 
 }  // namespace
 
-Vec2 FieldMapLayout::ToPixel(double u, double v) const {
-  return {plot_x0 + (u - u0) / (u1 - u0) * (plot_x1 - plot_x0),
-          plot_y1 - (v - v0) / (v1 - v0) * (plot_y1 - plot_y0)};
-}
-
-FieldMapLayout ComputeFieldMapLayout(const ScalarField2D& f, const FieldMapOptions& o) {
-  if (o.width < 200 || o.height < 150) {
-    throw InputError("field map size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
-                     " px: need at least 200x150");
-  }
-  ValidateField(f, "field map");
-  const Style s = Style::ForSize(o.width, o.height);
-  FieldMapLayout L{};
-  L.u0 = f.x0;
-  L.v0 = f.y0;
-  L.u1 = f.x1();
-  L.v1 = f.y1();
-  L.font_px = s.tick_px;
-  L.title_px = s.title_px;
-  const double left = o.axes ? s.tick_px * 5.0 : s.tick_px;
-  const double right = s.tick_px * 9.5;  // colour bar, its labels and its title
-  const double top = s.title_px * (o.subtitle.empty() ? 2.6 : 3.6);
-  const double bottom = o.axes ? s.tick_px * 4.4 : s.tick_px;
-  const double aw = o.width - left - right, ah = o.height - top - bottom;
-  const double k = std::min(aw / (L.u1 - L.u0), ah / (L.v1 - L.v0));  // px per metre
-  const double w = std::floor((L.u1 - L.u0) * k), h = std::floor((L.v1 - L.v0) * k);
-  L.plot_x0 = std::round(left + 0.5 * (aw - w));
-  L.plot_y0 = std::round(top + 0.5 * (ah - h));
-  L.title_y = std::round(0.5 * (ah - h) + s.title_px * 0.6);
-  L.plot_x1 = L.plot_x0 + w;
-  L.plot_y1 = L.plot_y0 + h;
-  const double bar_w = std::round(s.tick_px * 1.4);
-  L.bar_x0 = L.plot_x1 + std::round(s.tick_px * 1.6);
-  L.bar_x1 = L.bar_x0 + bar_w;
-  L.bar_y0 = L.plot_y0;
-  L.bar_y1 = L.plot_y1;
-  return L;
-}
-
 ColorScale FieldMapScale(const ScalarField2D& f, const FieldMapOptions& o) {
+  if (o.color_scale) return *o.color_scale;
   const QuantityInfo& q = Info(o.quantity);
   const ScaleKind kind = o.scale.value_or(q.default_scale);
   if (o.vmin.has_value() != o.vmax.has_value()) {
     throw InputError("field map colour range: give both vmin and vmax, or neither");
   }
   if (o.vmin) {
-    const double lt = o.linthresh.value_or(std::max(std::fabs(*o.vmin), std::fabs(*o.vmax)) /
-                                           std::pow(10.0, o.decades));
-    return ColorScale(kind, *o.vmin, *o.vmax, lt);
+    // An explicit range is kept as given unless symmetric is asked for explicitly.
+    const bool symmetric = o.symmetric.value_or(false);
+    const double m = std::max(std::fabs(*o.vmin), std::fabs(*o.vmax));
+    const double lo = symmetric ? -m : *o.vmin, hi = symmetric ? m : *o.vmax;
+    const double lt = o.linthresh.value_or(m / std::pow(10.0, o.decades));
+    return ColorScale(kind, lo, hi, lt);
   }
-  ColorScale fitted = ColorScale::Fit(kind, f.values, q.is_signed, o.decades);
+  ColorScale fitted = ColorScale::Fit(kind, f.values, o.symmetric.value_or(q.is_signed), o.decades);
   if (o.linthresh && kind == ScaleKind::kSymLog) {
     return ColorScale(kind, fitted.vmin(), fitted.vmax(), *o.linthresh);
   }
   return fitted;
 }
 
+std::string DefaultFieldMapTitle(const SliceScene& scene, const FieldMapOptions& o) {
+  const QuantityInfo& q = Info(o.quantity);
+  std::string t = scene.name.empty() ? "" : scene.name + " — ";
+  return t + q.title + " " + q.symbol + " [" + q.unit + "], t = " + Fmt("%.3f", scene.time) + " s";
+}
+
 Image RenderFieldMap(Renderer& renderer, const ScalarField2D& f, const SliceScene& scene,
                      const FieldMapOptions& o, const VectorField2D* arrow_field) {
-  const FieldMapLayout L = ComputeFieldMapLayout(f, o);
-  const ColorScale scale = FieldMapScale(f, o);
-  const QuantityInfo& q = Info(o.quantity);
-  const ColormapKind cmap = o.colormap.value_or(q.colormap);
-  const Style s = Style::ForSize(o.width, o.height);
   if (o.isoline_target < 1) {
     throw InputError("isoline_target = " + std::to_string(o.isoline_target) + "; must be >= 1");
   }
   if (o.arrows && o.arrow_spacing < 8) {
     throw InputError("arrow_spacing = " + std::to_string(o.arrow_spacing) + " px; must be >= 8");
   }
+  const FieldMapLayout L = ComputeFieldMapLayout(renderer, f, scene, o);
+  const ColorScale scale = FieldMapScale(f, o);
+  const QuantityInfo& q = Info(o.quantity);
+  const ColormapKind cmap = o.colormap.value_or(q.colormap);
+  const Style s = internal::MapStyle(o);
 
-  Canvas c(renderer, o.width, o.height, {1, 1, 1, 1});
+  Canvas c(renderer, L.width, L.height, {1, 1, 1, 1});
   // Field image.
   std::vector<float> t(f.values.size());
   for (size_t i = 0; i < t.size(); ++i) {
@@ -304,24 +202,33 @@ Image RenderFieldMap(Renderer& renderer, const ScalarField2D& f, const SliceScen
     if (o.arrows) DrawArrows(c, L, *e, o.arrow_spacing);
   }
 
-  DrawBodies(c, L, scene, s);
+  internal::DrawBodies(c, L, scene, s);
   // Tank outline.
   {
     const Vec2 a = L.ToPixel(scene.tank_lo[0], scene.tank_lo[1]);
     const Vec2 b = L.ToPixel(scene.tank_hi[0], scene.tank_hi[1]);
     c.StrokeRect(a.x, b.y, b.x, a.y, s.line_w * 1.5, Ink());
   }
-  DrawElectrodes(c, L, scene, s);
-  if (o.scale_bar) DrawScaleBar(c, L, s);
+  internal::DrawElectrodes(c, L, scene, s);
+  internal::DrawScaleBar(c, L, s);
+  internal::DrawElectrodeLegend(c, L, scene, s);
 
   // Axes in metres around the plot.
   if (o.axes) {
     internal::Frame fr{L.plot_x0, L.plot_y0, L.plot_x1, L.plot_y1, L.u0, L.u1, L.v0, L.v1};
     internal::DrawAxes(c, fr, s, f.u_label + " [m]", f.v_label + " [m]", false);
   }
-  internal::DrawColorBar(c, L.bar_x0, L.bar_y0, L.bar_x1, L.bar_y1, scale, cmap, levels, q, s);
-  internal::DrawTitle(c, s, o.title.empty() ? DefaultTitle(scene, o) : o.title, o.subtitle,
-                     L.title_y);
+  // The colour bar, with an arrow at each end the data go beyond.
+  internal::ColorBarExtend extend;
+  for (double v : f.values) {
+    if (!std::isfinite(v)) continue;
+    extend.low = extend.low || v < scale.vmin();
+    extend.high = extend.high || v > scale.vmax();
+  }
+  internal::DrawColorBar(c, L.bar_x0, L.bar_y0, L.bar_x1, L.bar_y1, scale, cmap, levels,
+                         internal::MapColorBarTitle(o), s, extend);
+  internal::DrawTitleLines(c, s, o.title.empty() ? DefaultFieldMapTitle(scene, o) : o.title,
+                           internal::MapSublines(o), L.title_y, 0.5 * L.width);
   return c.Finish();
 }
 

@@ -40,14 +40,13 @@ Image RenderLinePlot(Renderer& renderer, const std::vector<LineSeries>& series,
   internal::PadRange(&ylo, &yhi, 0.06);
   const internal::Style st = internal::Style::ForSize(o.frame.width, o.frame.height);
   Canvas c(renderer, o.frame.width, o.frame.height);
-  const double top = st.title_px * (o.frame.subtitle.empty() ? 2.4 : 3.4) + st.tick_px * 1.2;
-  internal::Frame f{st.tick_px * 6.5 + 10, top, o.frame.width - st.tick_px * 1.5,
-                    o.frame.height - st.tick_px * 4.4, xlo, xhi, ylo, yhi};
+  const internal::Frame f = internal::PlotFrame(c, st, o.frame, xlo, xhi, ylo, yhi, o.y_label,
+                                                st.tick_px * 1.5, events.empty() ? 0 : st.tick_px * 1.2);
   internal::DrawAxes(c, f, st, o.x_label, o.y_label, o.grid);
   std::vector<internal::LegendEntry> legend;
   for (size_t k = 0; k < series.size(); ++k) {
     const Color color = internal::SeriesColor(static_cast<int>(k));
-    internal::DrawSeriesLine(c, f, series[k].x, series[k].y, st.line_w, color);
+    internal::DrawSeries(c, f, series[k].x, series[k].y, st.line_w, color, o.envelope);
     legend.push_back({series[k].label, color, internal::LegendMark::kLine});
   }
   std::vector<internal::EventMark> marks;

@@ -22,6 +22,9 @@ struct LinePlotOptions {
   std::string x_label = "time [s]";
   std::string y_label;
   bool grid = true;
+  /// Dense curves: kAuto draws a series as its min/max envelope per pixel column when it has
+  /// more samples in view than the frame has pixel columns (see EnvelopeMode).
+  EnvelopeMode envelope = EnvelopeMode::kAuto;
 };
 
 /// The options of an impedance-against-time plot: y label "impedance |Z| [Ω]".

@@ -12,6 +12,18 @@ struct PlotEvent {
   std::string label;  ///< short text drawn at the top of the marker
 };
 
+/// How a plot draws a series with many samples.
+enum class EnvelopeMode {
+  /// The envelope when a series has fewer than 3 pixel columns per sample in view (where a
+  /// line's zig-zags would lie closer than its width); a line otherwise.
+  kAuto,
+  /// The envelope: in every pixel column, the band from the smallest to the largest value the
+  /// signal (samples joined by straight lines) takes there; with many samples per column,
+  /// their min and max. No extreme is lost and oscillations show as filled bands.
+  kOn,
+  kOff,  ///< a line through the samples (beyond 4 per pixel column: each column's min and max)
+};
+
 /// Size and texts common to every plot.
 struct PlotFrameOptions {
   int width = 1024, height = 768;  ///< picture size [px], at least 300 x 200

@@ -31,11 +31,16 @@ struct Body3D {
   double half_length = 0.1;                              ///< kCylinder, kCapsule [m]
 };
 
-/// An electrode: world position [m], polarity (+1 for E+/R+, -1 for E-/R-), owning device.
+/// What an electrode does: drive current into the water or sense the potential there.
+enum class ElectrodeRole { kEmitter, kReceiver };
+
+/// An electrode: world position [m], polarity (+1 for E+/R+, -1 for E-/R-), owning device,
+/// role (emitters and receivers are drawn differently).
 struct Electrode3D {
   std::array<double, 3> p_W{0, 0, 0};
   int sign = +1;
   std::string device;
+  ElectrodeRole role = ElectrodeRole::kEmitter;
 };
 
 /// The tank: an axis-aligned box [lo, hi] in world coordinates [m], plus its content.

@@ -114,7 +114,11 @@ Image RenderSceneView(Renderer& renderer, const Scene3D& scene,
       s.shape = ShapeKind::kSphere;
       s.radius = er;
       s.p_W = e.p_W;
-      internal::AppendBody(m, s, e.sign > 0 ? Color::Hex(0xc0392b) : Color::Hex(0x1f4e9c), 16);
+      // Emitters red (+) / blue (−) as on field maps; receivers in the receiver marker's amber.
+      const Color col = e.role == ElectrodeRole::kReceiver ? Color::Hex(0xe69f00)
+                        : e.sign > 0                       ? Color::Hex(0xc0392b)
+                                                           : Color::Hex(0x1f4e9c);
+      internal::AppendBody(m, s, col, 16);
     }
     c.DrawMesh(m, view, proj, vx0, vy0, vx1, vy1, MeshStyle{});
   }
@@ -175,7 +179,8 @@ Image RenderSceneView(Renderer& renderer, const Scene3D& scene,
   if (!slices.empty()) {
     const double bx0 = vx1 + st.tick_px * 0.5;
     const double by0 = top + st.tick_px * 2, by1 = o.frame.height - st.tick_px * 3;
-    internal::DrawColorBar(c, bx0, by0, bx0 + std::round(st.tick_px * 1.4), by1, scale, cmap, {}, q, st);
+    internal::DrawColorBar(c, bx0, by0, bx0 + std::round(st.tick_px * 1.4), by1, scale, cmap, {},
+                           q.symbol + " [" + q.unit + "]", st);
   }
   internal::DrawTitle(c, st, o.frame.title.empty() ? scene.name + " — setup" : o.frame.title,
                       o.frame.subtitle);

@@ -106,7 +106,7 @@ SliceScene MakeSliceScene(const Scene3D& scene, SliceAxis axis, double c,
   }
   for (const Electrode3D& e : scene.electrodes) {
     if (std::fabs(e.p_W[static_cast<size_t>(ax.a)] - c) <= electrode_distance) {
-      s.electrodes.push_back({{e.p_W[static_cast<size_t>(ax.u)], e.p_W[static_cast<size_t>(ax.v)]}, e.sign, e.device});
+      s.electrodes.push_back({{e.p_W[static_cast<size_t>(ax.u)], e.p_W[static_cast<size_t>(ax.v)]}, e.sign, e.device, e.role});
     }
   }
   return s;

@@ -24,6 +24,7 @@ struct ElectrodeMark {
   std::array<double, 2> position{0, 0};  ///< (u, v) [m]
   int sign = +1;                         ///< +1 draws "+", -1 draws "−"
   std::string device;                    ///< label drawn next to the marker
+  ElectrodeRole role = ElectrodeRole::kEmitter;  ///< emitters: discs; receivers: squares
 };
 
 /// The 2D overlay of a field map.

@@ -38,9 +38,8 @@ Image RenderSweepPlot(Renderer& renderer, const std::vector<SweepSeries>& series
   internal::PadRange(&ylo, &yhi, 0.06);
   const internal::Style st = internal::Style::ForSize(o.frame.width, o.frame.height);
   Canvas c(renderer, o.frame.width, o.frame.height);
-  const double top = st.title_px * (o.frame.subtitle.empty() ? 2.4 : 3.4);
-  internal::Frame f{st.tick_px * 6.5 + 10, top, o.frame.width - st.tick_px * 1.5,
-                    o.frame.height - st.tick_px * 4.4, xlo, xhi, ylo, yhi};
+  const internal::Frame f = internal::PlotFrame(c, st, o.frame, xlo, xhi, ylo, yhi, o.y_label,
+                                                st.tick_px * 1.5);
   internal::DrawAxes(c, f, st, o.x_label, o.y_label, true);
   std::vector<internal::LegendEntry> legend;
   const double cap = std::max(3.0, st.tick_px * 0.35), r = std::max(3.0, st.tick_px * 0.28);

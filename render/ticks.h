@@ -19,8 +19,10 @@ std::vector<double> LinearTicks(double lo, double hi, int target);
 std::vector<double> LogTicks(double lo, double hi, int min_decades = 2);
 
 /// Label of a tick value: when 1e-3 <= |v| < 1e5 (or v = 0), fixed notation with as many
-/// decimals as `step` needs (step <= 0: up to 3 significant digits, for log ticks); otherwise
-/// "2×10⁻⁴" with Unicode superscripts. Negative values use the typographic minus "−".
+/// decimals as `step` needs (at most 12; step <= 0: up to 3 significant digits, for log
+/// ticks); otherwise "2×10⁻⁴" with Unicode superscripts and a mantissa of 3 significant
+/// digits, or as many (up to 15) as it takes to tell values `step` apart. Negative values use
+/// the typographic minus "−".
 std::string FormatTick(double value, double step);
 
 /// Unicode superscript digits and minus sign for an integer, e.g. -4 -> "⁻⁴".

@@ -25,10 +25,15 @@ struct TimeSeriesPlotOptions {
   std::string unit;            ///< y unit ("" for dimensionless)
   bool shared_scale = true;    ///< all lanes share one y range (amplitudes comparable)
   bool markers = true;         ///< dots at the samples when there are few (< 1 per 6 px)
+  /// Dense signals: kAuto draws a lane as its min/max envelope per pixel column when it has
+  /// more samples in view than the frame has pixel columns (see EnvelopeMode).
+  EnvelopeMode envelope = EnvelopeMode::kAuto;
+  std::string time_label = "time [s]";  ///< x axis text (e.g. "step n" for map orbits)
 };
 
 /// Renders one lane per series, top to bottom in the given order, with y ticks per lane,
-/// a common time axis, and dashed vertical event markers labelled at the top. Throws
+/// a common time axis, and dashed vertical event markers labelled at the top. A series
+/// without any finite sample gets an empty lane labelled "(no data)". Throws
 /// InputError when there is no series, a series' t and y lengths differ or t decreases.
 Image RenderTimeSeriesPlot(Renderer& renderer, const std::vector<TimeSeries>& series,
                            const std::vector<PlotEvent>& events,

@@ -89,8 +89,10 @@ render::Scene3D ToRenderScene(const engine::SceneSpec& scene,
         ToRenderBody(sh, auv ? render::BodyKind::kAuv : render::BodyKind::kObstacle));
   }
   for (const engine::ElectrodeMarker& e : snapshot.electrodes) {
-    out.electrodes.push_back({{e.plus_W.x(), e.plus_W.y(), e.plus_W.z()}, +1, e.device});
-    out.electrodes.push_back({{e.minus_W.x(), e.minus_W.y(), e.minus_W.z()}, -1, e.device});
+    const render::ElectrodeRole role = e.role == "receiver" ? render::ElectrodeRole::kReceiver
+                                                            : render::ElectrodeRole::kEmitter;
+    out.electrodes.push_back({{e.plus_W.x(), e.plus_W.y(), e.plus_W.z()}, +1, e.device, role});
+    out.electrodes.push_back({{e.minus_W.x(), e.minus_W.y(), e.minus_W.z()}, -1, e.device, role});
   }
   return out;
 }

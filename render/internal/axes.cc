@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "render/ticks.h"
 
@@ -31,47 +32,96 @@ void PadRange(double* lo, double* hi, double pad) {
     *hi = 1;
     return;
   }
+  static constexpr double kMax = std::numeric_limits<double>::max();
+  auto clamp = [](double v) { return std::clamp(v, -kMax, kMax); };
   if (*hi - *lo <= 1e-300) {
     const double m = std::max(std::fabs(*lo) * 0.1, 0.5);
-    *lo -= m;
-    *hi += m;
+    *lo = clamp(*lo - m);
+    *hi = clamp(*hi + m);
     return;
   }
-  const double span = *hi - *lo;
-  *lo -= pad * span;
-  *hi += pad * span;
+  const double half_span = 0.5 * *hi - 0.5 * *lo;  // finite for any finite lo, hi
+  *lo = clamp(*lo - 2 * pad * half_span);
+  *hi = clamp(*hi + 2 * pad * half_span);
+}
+
+AxisTicks YTicks(double ylo, double yhi, double frame_h, const Style& s) {
+  const int target = std::max(3, static_cast<int>(frame_h / (s.tick_px * 3.5)));
+  return {LinearTicks(ylo, yhi, target), NiceStep(ylo, yhi, target)};
+}
+
+AxisTicks XTicks(double xlo, double xhi, double frame_w, const Style& s) {
+  const int target = std::max(3, static_cast<int>(frame_w / (s.tick_px * 6)));
+  return {LinearTicks(xlo, xhi, target), NiceStep(xlo, xhi, target)};
+}
+
+namespace {
+
+// Gap between the y tick labels and the rotated y label [px].
+double YLabelGap(const Style& s) { return std::round(s.label_px * 0.5); }
+
+}  // namespace
+
+double YAxisWidth(FontAtlas& font, const Style& s, double ylo, double yhi, double frame_h,
+                  const std::string& ylabel, bool yticks) {
+  double w = s.tick_len();
+  if (yticks) {
+    const AxisTicks t = YTicks(ylo, yhi, frame_h, s);
+    double max_label = 0;
+    for (double v : t.values) {
+      max_label = std::max(max_label, font.Measure(FormatTick(v, t.step), s.tick_px).width);
+    }
+    w += 4 + max_label;
+  }
+  if (!ylabel.empty()) {
+    const TextExtent m = font.LineMetrics(s.label_px);
+    w += YLabelGap(s) + m.ascent + m.descent;
+  }
+  return std::ceil(w);
+}
+
+double XAxisHeight(FontAtlas& font, const Style& s, bool has_label) {
+  const TextExtent tick = font.LineMetrics(s.tick_px);
+  double h = s.tick_len() + 2 + tick.ascent + tick.descent;
+  if (has_label) {
+    const TextExtent lab = font.LineMetrics(s.label_px);
+    h = s.tick_len() + s.tick_px * 1.5 + 6 + lab.ascent + lab.descent;
+  }
+  return std::ceil(h);
+}
+
+double TitleHeight(const Style& s, const std::string& title,
+                   const std::vector<std::string>& sublines) {
+  double h = title.empty() ? 0 : s.title_px * 1.25;
+  for (const std::string& line : sublines) {
+    if (!line.empty()) h += s.tick_px * 1.35;
+  }
+  return std::ceil(h);
 }
 
 void DrawAxes(Canvas& c, const Frame& f, const Style& s, const std::string& xlabel,
               const std::string& ylabel, bool grid, bool yticks) {
   const Color ink = Ink();
   const Color grid_color = Color::Hex(0xe6e6e6);
-  const double tick_len = std::round(s.tick_px * 0.4);
-  const int xtarget = std::max(3, static_cast<int>((f.x1 - f.x0) / (s.tick_px * 6)));
-  const int ytarget = std::max(3, static_cast<int>((f.y1 - f.y0) / (s.tick_px * 3.5)));
-  const std::vector<double> xt = LinearTicks(f.xlo, f.xhi, xtarget);
-  const double xstep = NiceStep(f.xlo, f.xhi, xtarget);
-  std::vector<double> yt;
-  double ystep = 1;
-  if (yticks) {
-    yt = LinearTicks(f.ylo, f.yhi, ytarget);
-    ystep = NiceStep(f.ylo, f.yhi, ytarget);
-  }
+  const double tick_len = s.tick_len();
+  const AxisTicks xt = XTicks(f.xlo, f.xhi, f.x1 - f.x0, s);
+  AxisTicks yt;
+  if (yticks) yt = YTicks(f.ylo, f.yhi, f.y1 - f.y0, s);
   if (grid) {
-    for (double x : xt) c.Line({f.X(x), f.y0}, {f.X(x), f.y1}, 1.0, grid_color);
-    for (double y : yt) c.Line({f.x0, f.Y(y)}, {f.x1, f.Y(y)}, 1.0, grid_color);
+    for (double x : xt.values) c.Line({f.X(x), f.y0}, {f.X(x), f.y1}, 1.0, grid_color);
+    for (double y : yt.values) c.Line({f.x0, f.Y(y)}, {f.x1, f.Y(y)}, 1.0, grid_color);
   }
-  for (double x : xt) {
+  for (double x : xt.values) {
     const double px = f.X(x);
     c.Line({px, f.y1}, {px, f.y1 + tick_len}, s.frame_w, ink);
-    c.Text(px, f.y1 + tick_len + 2, FormatTick(x, xstep), s.tick_px, ink, HAlign::kCenter,
+    c.Text(px, f.y1 + tick_len + 2, FormatTick(x, xt.step), s.tick_px, ink, HAlign::kCenter,
            VAlign::kTop);
   }
   double max_label = 0;
-  for (double y : yt) {
+  for (double y : yt.values) {
     const double py = f.Y(y);
     c.Line({f.x0 - tick_len, py}, {f.x0, py}, s.frame_w, ink);
-    const std::string label = FormatTick(y, ystep);
+    const std::string label = FormatTick(y, yt.step);
     max_label = std::max(max_label, c.MeasureText(label, s.tick_px).width);
     c.Text(f.x0 - tick_len - 4, py, label, s.tick_px, ink, HAlign::kRight, VAlign::kMiddle);
   }
@@ -81,19 +131,41 @@ void DrawAxes(Canvas& c, const Frame& f, const Style& s, const std::string& xlab
            HAlign::kCenter, VAlign::kTop);
   }
   if (!ylabel.empty()) {
-    const double x = f.x0 - tick_len - 10 - (yticks ? max_label : 0) - s.label_px * 0.4;
+    // Rotated text with its bottom (descent side) at x extends ascent + descent to the left.
+    const double x = f.x0 - tick_len - (yticks ? 4 + max_label : 0) - YLabelGap(s);
     c.Text(x, 0.5 * (f.y0 + f.y1), ylabel, s.label_px, ink, HAlign::kCenter, VAlign::kBottom, true);
+  }
+}
+
+void DrawTitleLines(Canvas& c, const Style& s, const std::string& title,
+                    const std::vector<std::string>& sublines, double top, double centre_x) {
+  double y = std::round(top);
+  if (!title.empty()) {
+    c.Text(centre_x, y, title, s.title_px, Ink(), HAlign::kCenter, VAlign::kTop);
+    y += s.title_px * 1.25;
+  }
+  for (const std::string& line : sublines) {
+    if (line.empty()) continue;
+    c.Text(centre_x, std::round(y + s.tick_px * 0.1), line, s.tick_px, Color::Hex(0x555555),
+           HAlign::kCenter, VAlign::kTop);
+    y += s.tick_px * 1.35;
   }
 }
 
 void DrawTitle(Canvas& c, const Style& s, const std::string& title, const std::string& subtitle,
                double top) {
-  const double y = std::round(top >= 0 ? top : s.title_px * 0.6);
-  c.Text(c.width() * 0.5, y, title, s.title_px, Ink(), HAlign::kCenter, VAlign::kTop);
-  if (!subtitle.empty()) {
-    c.Text(c.width() * 0.5, y + s.title_px * 1.35, subtitle, s.tick_px, Color::Hex(0x555555),
-           HAlign::kCenter, VAlign::kTop);
-  }
+  DrawTitleLines(c, s, title, {subtitle}, top >= 0 ? top : s.edge(), c.width() * 0.5);
+}
+
+Frame PlotFrame(Canvas& c, const Style& s, const PlotFrameOptions& o, double xlo, double xhi,
+                double ylo, double yhi, const std::string& ylabel, double right,
+                double top_extra) {
+  const double top = s.edge() + TitleHeight(s, o.title, {o.subtitle}) + s.tick_px * 0.6 + top_extra;
+  const double bottom = o.height - s.edge() - XAxisHeight(c.font(), s, true);
+  const double left = s.edge() + YAxisWidth(c.font(), s, ylo, yhi, bottom - top, ylabel);
+  // Edges on pixel centres: 1-px frame lines and ticks stay crisp.
+  return Frame{std::round(left) + 0.5, std::round(top) + 0.5, std::round(o.width - right) + 0.5,
+               std::round(bottom) + 0.5, xlo, xhi, ylo, yhi};
 }
 
 void HaloText(Canvas& c, double x, double y, const std::string& text, int px, Color ink,
@@ -205,6 +277,80 @@ void DrawSeriesLine(Canvas& c, const Frame& f, const std::vector<double>& x,
   }
   if (decimate) emit_col();
   flush();
+}
+
+size_t SamplesInView(const Frame& f, const std::vector<double>& x, const std::vector<double>& y) {
+  size_t n = 0;
+  for (size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+    n += std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] >= f.xlo && x[i] <= f.xhi;
+  }
+  return n;
+}
+
+bool UseEnvelope(EnvelopeMode mode, size_t samples, const Frame& f) {
+  switch (mode) {
+    case EnvelopeMode::kOn:
+      return true;
+    case EnvelopeMode::kOff:
+      return false;
+    case EnvelopeMode::kAuto:
+      break;
+  }
+  // Fewer than 3 px per sample: a polyline's zig-zags would lie closer than its width.
+  return 3.0 * static_cast<double>(samples) > std::max(1.0, std::floor(f.x1 - f.x0));
+}
+
+void DrawSeriesEnvelope(Canvas& c, const Frame& f, const std::vector<double>& x,
+                        const std::vector<double>& y, double w, Color color) {
+  const size_t n = std::min(x.size(), y.size());
+  const double px0 = std::floor(f.x0);
+  const long cols = std::max(1L, static_cast<long>(std::ceil(f.x1) - px0));
+  // Per pixel column [px0 + k, px0 + k + 1): the smallest and largest pixel row the signal
+  // (samples joined by straight lines, broken at non-finite samples) reaches in it.
+  std::vector<double> top(static_cast<size_t>(cols), std::numeric_limits<double>::infinity());
+  std::vector<double> bot(static_cast<size_t>(cols), -std::numeric_limits<double>::infinity());
+  auto add = [&](double px, double py) {
+    const long k = std::clamp(static_cast<long>(std::floor(px - px0)), 0L, cols - 1);
+    top[static_cast<size_t>(k)] = std::min(top[static_cast<size_t>(k)], py);
+    bot[static_cast<size_t>(k)] = std::max(bot[static_cast<size_t>(k)], py);
+  };
+  auto in_view = [&](size_t i) {
+    return std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] >= f.xlo && x[i] <= f.xhi;
+  };
+  for (size_t i = 0; i < n; ++i) {
+    if (!in_view(i)) continue;
+    const Vec2 a{f.X(x[i]), f.Y(y[i])};
+    add(a.x, a.y);
+    if (i + 1 >= n || !in_view(i + 1)) continue;
+    const Vec2 b{f.X(x[i + 1]), f.Y(y[i + 1])};
+    // The segment a -> b at every column edge it crosses (x increasing or not).
+    const double xa = std::min(a.x, b.x), xb = std::max(a.x, b.x);
+    if (xb - xa <= 0) {
+      add(b.x, b.y);
+      continue;
+    }
+    for (double e = std::floor(xa) + 1; e < xb; e += 1) {
+      const double py = a.y + (b.y - a.y) * (e - a.x) / (b.x - a.x);
+      add(e - 0.5, py);  // the column left of the edge ...
+      add(e + 0.5, py);  // ... and the one right of it
+    }
+  }
+  for (long k = 0; k < cols; ++k) {
+    const double t = top[static_cast<size_t>(k)], b = bot[static_cast<size_t>(k)];
+    if (!(t <= b)) continue;
+    const double pad = std::max(0.0, 0.5 * (w - (b - t)));  // at least w px tall
+    c.FillRect(px0 + static_cast<double>(k), t - pad, px0 + static_cast<double>(k) + 1, b + pad, color);
+  }
+}
+
+bool DrawSeries(Canvas& c, const Frame& f, const std::vector<double>& x,
+                const std::vector<double>& y, double w, Color color, EnvelopeMode mode) {
+  if (UseEnvelope(mode, SamplesInView(f, x, y), f)) {
+    DrawSeriesEnvelope(c, f, x, y, w, color);
+    return true;
+  }
+  DrawSeriesLine(c, f, x, y, w, color);
+  return false;
 }
 
 void DrawEvents(Canvas& c, const Frame& f, const Style& s, const std::vector<EventMark>& events) {

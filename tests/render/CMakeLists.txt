@@ -3,6 +3,7 @@
 shoal_add_test(shoal_render_tests
   SOURCES
     animation_test.cc
+    color_range_test.cc
     color_scale_test.cc
     colormap_test.cc
     field_map_test.cc

@@ -3,12 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
 
 #include "common/error.h"
+#include "render/color_range.h"
 #include "render/png_io.h"
 #include "tests/render/test_support.h"
 
@@ -46,6 +48,7 @@ FieldMapOptions Plain() {
   o.isolines = false;
   o.axes = false;
   o.scale_bar = false;
+  o.legend = false;
   o.smooth = false;
   return o;
 }
@@ -66,7 +69,7 @@ TEST(FieldMap, KnownValuesGetTheColourMapColourAtTheirPixels) {
   const Rgba8 low{0x44, 0x01, 0x54, 255}, mid{0x21, 0x91, 0x8c, 255}, high{0xfd, 0xe7, 0x25, 255};
   auto near = [](Rgba8 want) { return [want](Rgba8 c) { return ChannelDiff(c, want) <= 3; }; };
   // The colour bar also shows these colours: search left of it.
-  const int bar = static_cast<int>(ComputeFieldMapLayout(f, o).bar_x0) - 1;
+  const int bar = static_cast<int>(ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o).bar_x0) - 1;
   const auto a = FindPixels(img, near(low), 0, 0, bar);
   const auto b = FindPixels(img, near(mid), 0, 0, bar);
   const auto c = FindPixels(img, near(high), 0, 0, bar);
@@ -97,7 +100,7 @@ TEST(FieldMap, ElectrodeMarkersSitAtTheirWorldPositions) {
   const Image img = RenderFieldMap(SharedRenderer(), f, s, o);
   // Domain = the uniform-colour region (minus the ~1 px the tank outline covers).
   const Rgba8 mid{0x21, 0x91, 0x8c, 255};
-  const int bar = static_cast<int>(ComputeFieldMapLayout(f, o).bar_x0) - 1;  // search left of the bar
+  const int bar = static_cast<int>(ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o).bar_x0) - 1;  // search left of the bar
   const auto dom = FindPixels(img, [&](Rgba8 c) { return ChannelDiff(c, mid) <= 3; }, 0, 0, bar);
   ASSERT_GT(dom.count, 10000);
   const double x0 = dom.x0 - 1, x1 = dom.x1 + 2, y0 = dom.y0 - 1, y1 = dom.y1 + 2;  // pixel edges
@@ -128,7 +131,7 @@ TEST(FieldMap, IsolinesPassWhereTheAnalyticFieldCrossesTheirLevel) {
   const Image without = RenderFieldMap(SharedRenderer(), f, Tank(), o);
   o.isolines = true;
   const Image with = RenderFieldMap(SharedRenderer(), f, Tank(), o);
-  const FieldMapLayout L = ComputeFieldMapLayout(f, o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o);
   // The layout's plot rectangle is where the field was painted (checked against pixels).
   {
     const int cx = static_cast<int>(L.plot_x0) + 8, cy = static_cast<int>(L.plot_y1) - 9;
@@ -177,7 +180,7 @@ TEST(FieldMap, DifferenceMapCentresDivergingColoursAtZero) {
   FieldMapOptions o = Plain();
   o.quantity = Quantity::kPotentialDiff;
   const Image img = RenderFieldMap(SharedRenderer(), Difference(with, without), Tank(), o);
-  const FieldMapLayout L = ComputeFieldMapLayout(with, o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), with, Tank(), o);
   const int y = static_cast<int>(0.5 * (L.plot_y0 + L.plot_y1));
   auto at = [&](double u) { return img.At(static_cast<int>(L.ToPixel(u, 0.25).x), y); };
   EXPECT_LE(ChannelDiff(at(0.5), Rgba8{0xf7, 0xf7, 0xf7, 255}), kColorTol);
@@ -203,7 +206,7 @@ TEST(FieldMap, FieldLinesOfUniformFieldRunStraightDownTheGradient) {
   o.field_lines = true;
   o.lines_per_electrode = 8;
   const Image with = RenderFieldMap(SharedRenderer(), f, s, o);
-  const FieldMapLayout L = ComputeFieldMapLayout(f, o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, s, o);
   const Vec2 e = L.ToPixel(0.7, 0.25);
   const double seed_px = 1.5 * 0.01 * (L.plot_x1 - L.plot_x0) + 14;  // seed circle + marker
   int left = 0, right = 0;
@@ -231,7 +234,7 @@ TEST(FieldMap, TitleAndColourBarLabelsAreNotEmpty) {
   FieldMapOptions o = Plain();
   o.title = "Title under test";
   const Image img = RenderFieldMap(SharedRenderer(), f, Tank(), o);
-  const FieldMapLayout L = ComputeFieldMapLayout(f, o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o);
   auto ink = [](Rgba8 c) { return c.r < 100 && c.g < 100 && c.b < 100; };
   const auto title = FindPixels(img, ink, 0, 0, img.width, static_cast<int>(L.plot_y0) - 2);
   ASSERT_GT(title.count, 150);
@@ -353,6 +356,325 @@ TEST(FieldMap, BadOptionsAreRejected) {
   arrows.quantity = Quantity::kFieldMagnitude;
   arrows.arrows = true;  // |E| cannot derive E itself
   EXPECT_THROW(RenderFieldMap(SharedRenderer(), f, Tank(), arrows), InputError);
+}
+
+
+// ---- Layout: the map fills the picture ----
+
+// Rows (or columns) of the picture in which every pixel is background white.
+int BlankRows(const Image& img) {
+  int n = 0;
+  for (int y = 0; y < img.height; ++y) {
+    bool blank = true;
+    for (int x = 0; x < img.width && blank; ++x) blank = ChannelDiff(img.At(x, y), {255, 255, 255, 255}) <= 2;
+    n += blank;
+  }
+  return n;
+}
+int BlankColumns(const Image& img) {
+  int n = 0;
+  for (int x = 0; x < img.width; ++x) {
+    bool blank = true;
+    for (int y = 0; y < img.height && blank; ++y) blank = ChannelDiff(img.At(x, y), {255, 255, 255, 255}) <= 2;
+    n += blank;
+  }
+  return n;
+}
+
+// A tank `w` x `h` m with a smooth signed field and two emitter electrodes.
+ScalarField2D TankField(double w, double h) {
+  const int nx = static_cast<int>(std::lround(80 * w)), ny = static_cast<int>(std::lround(80 * h));
+  ScalarField2D f{nx, ny, 0.0, 0.0, w / nx, h / ny, {}};
+  f.values.resize(static_cast<size_t>(nx * ny));
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) f.at(i, j) = std::sin(7 * (i + 0.5) / nx) * std::cos(3 * (j + 0.5) / ny) - 0.3;
+  return f;
+}
+SliceScene TankScene(double w, double h) {
+  SliceScene s = Tank();
+  s.tank_hi = {w, h};
+  s.electrodes = {{{0.3 * w, 0.5 * h}, +1, "D1"}, {{0.6 * w, 0.5 * h}, -1, "D1"}};
+  return s;
+}
+
+// Fixed gaps of the automatic layout: picture edges, title and axis-label spacing (~35 px at
+// 800 px wide); everything else is map, text or colour bar.
+constexpr int kMaxBlankLines = 45;
+
+TEST(FieldMap, AutomaticHeightLeavesNoBlankMargin) {
+  for (double aspect : {1.0, 2.0, 4.0}) {
+    const ScalarField2D f = TankField(0.5 * aspect, 0.5);
+    FieldMapOptions o;
+    o.width = 800;
+    const Image img = RenderFieldMap(SharedRenderer(), f, TankScene(0.5 * aspect, 0.5), o);
+    EXPECT_EQ(img.width, 800) << "aspect " << aspect;
+    EXPECT_LE(BlankRows(img), kMaxBlankLines) << "aspect " << aspect << ", height " << img.height;
+    // The plot keeps the tank's aspect.
+    const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, TankScene(0.5 * aspect, 0.5), o);
+    EXPECT_EQ(L.height, img.height);
+    EXPECT_NEAR((L.plot_x1 - L.plot_x0) / (L.plot_y1 - L.plot_y0), aspect, 0.01 * aspect);
+  }
+  // The same 2:1 map in a fixed 800 x 600 picture has a blank band: the check can fail.
+  FieldMapOptions fixed;
+  fixed.width = 800;
+  fixed.height = 600;
+  const Image img = RenderFieldMap(SharedRenderer(), TankField(1, 0.5), TankScene(1, 0.5), fixed);
+  EXPECT_EQ(img.height, 600);
+  EXPECT_GT(BlankRows(img), 3 * kMaxBlankLines);
+}
+
+TEST(FieldMap, TallSliceNarrowsThePictureInstead) {
+  const ScalarField2D f = TankField(0.25, 0.5);
+  FieldMapOptions o;
+  o.width = 800;
+  const Image img = RenderFieldMap(SharedRenderer(), f, TankScene(0.25, 0.5), o);
+  EXPECT_LE(img.height, 800);
+  EXPECT_LT(img.width, 800);
+  EXPECT_LE(BlankColumns(img), kMaxBlankLines);
+  EXPECT_LE(BlankRows(img), kMaxBlankLines);
+}
+
+TEST(FieldMap, GivenSizeIsKeptExactly) {
+  FieldMapOptions o;
+  o.width = 640;
+  o.height = 400;
+  const Image img = RenderFieldMap(SharedRenderer(), TankField(1, 0.5), TankScene(1, 0.5), o);
+  EXPECT_EQ(img.width, 640);
+  EXPECT_EQ(img.height, 400);
+}
+
+// The axis-label font size of a map `width` px wide with automatic height (render's Style:
+// 17 px at 1024 px, scaled, at least 12).
+int LabelPx(int width) { return std::clamp(static_cast<int>(std::lround(17 * width / 1024.0)), 12, 68); }
+
+// Dark ink (text, frame) pixels.
+bool Dark(Rgba8 c) { return c.r < 110 && c.g < 110 && c.b < 110; }
+
+TEST(FieldMap, YAxisLabelIsWhollyInsideThePicture) {
+  // The leftmost ink is the rotated label "y [m]": its vertical extent is the text's measured
+  // width, and it does not touch the left edge.
+  FieldMapOptions o;
+  o.width = 700;
+  const ScalarField2D f = TankField(1, 0.5);
+  const Image img = RenderFieldMap(SharedRenderer(), f, TankScene(1, 0.5), o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, TankScene(1, 0.5), o);
+  const auto ink = FindPixels(img, Dark, 0, static_cast<int>(L.plot_y0), static_cast<int>(L.plot_x0) - 2,
+                              static_cast<int>(L.plot_y1));
+  ASSERT_GT(ink.count, 50);
+  EXPECT_GE(ink.x0, 2);
+  const int line = static_cast<int>(std::ceil(1.2 * L.font_px));  // the label's line height
+  const auto label = FindPixels(img, Dark, ink.x0, static_cast<int>(L.plot_y0), ink.x0 + line,
+                                static_cast<int>(L.plot_y1));
+  const double want = SharedRenderer().font().Measure("y [m]", LabelPx(o.width)).width;
+  EXPECT_NEAR(label.y1 - label.y0 + 1, want, 3.0);
+}
+
+
+// ---- Scale bar, markers, legend ----
+
+// An AUV section: a w x h m rectangle centred at (u, v).
+BodySection Auv(const std::string& name, double u, double v, double w, double h) {
+  return {name, BodyKind::kAuv,
+          {{u - w / 2, v - h / 2}, {u + w / 2, v - h / 2}, {u + w / 2, v + h / 2}, {u - w / 2, v + h / 2}}};
+}
+
+// Pixels where the picture with the scale bar differs from the one without (which is shorter
+// when the bar needs a row below the map: rows beyond it compare with white).
+testing::PixelRegion ScaleBarPixels(const ScalarField2D& f, const SliceScene& s, FieldMapOptions o) {
+  o.scale_bar = true;
+  const Image with = RenderFieldMap(SharedRenderer(), f, s, o);
+  o.scale_bar = false;
+  const Image without = RenderFieldMap(SharedRenderer(), f, s, o);
+  EXPECT_EQ(with.width, without.width);
+  EXPECT_GE(with.height, without.height);
+  testing::PixelRegion r;
+  for (int y = 0; y < with.height; ++y)
+    for (int x = 0; x < with.width; ++x)
+      if (ChannelDiff(with.At(x, y), y < without.height ? without.At(x, y) : Rgba8{255, 255, 255, 255}) > 8) {
+        ++r.count;
+        r.x0 = std::min(r.x0, x), r.x1 = std::max(r.x1, x), r.y0 = std::min(r.y0, y), r.y1 = std::max(r.y1, y);
+      }
+  return r;
+}
+
+// Bounding box [px] of a body's outline.
+PixelBox BodyBox(const FieldMapLayout& L, const BodySection& b) {
+  PixelBox box{1e9, 1e9, -1e9, -1e9};
+  for (const auto& p : b.outline) {
+    const Vec2 q = L.ToPixel(p[0], p[1]);
+    box = {std::min(box.x0, q.x), std::min(box.y0, q.y), std::max(box.x1, q.x), std::max(box.y1, q.y)};
+  }
+  return box;
+}
+
+TEST(FieldMap, ScaleBarCoversNoBodyOrElectrode) {
+  // AUVs in the bottom-left, bottom-right and top-left corners (where the scale bar used to
+  // sit): the bar must land in the free top-right corner, clear of every body and marker.
+  const ScalarField2D f = TankField(1, 0.5);
+  SliceScene s = TankScene(1, 0.5);
+  s.bodies = {Auv("a", 0.15, 0.06, 0.3, 0.08), Auv("b", 0.85, 0.06, 0.3, 0.08), Auv("c", 0.15, 0.44, 0.3, 0.08)};
+  s.electrodes.push_back({{0.1, 0.06}, +1, "a"});
+  FieldMapOptions o;
+  o.width = 700;
+  o.isolines = false;
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, s, o);
+  const auto bar = ScaleBarPixels(f, s, o);
+  ASSERT_GT(bar.count, 100);
+  const PixelBox drawn{static_cast<double>(bar.x0), static_cast<double>(bar.y0), bar.x1 + 1.0, bar.y1 + 1.0};
+  for (const BodySection& b : s.bodies) EXPECT_FALSE(drawn.Intersects(BodyBox(L, b))) << b.name;
+  for (const ElectrodeMark& e : s.electrodes) {
+    const Vec2 p = L.ToPixel(e.position[0], e.position[1]);
+    EXPECT_FALSE(drawn.Intersects({p.x - 8, p.y - 8, p.x + 8, p.y + 8}));
+  }
+  EXPECT_TRUE(L.scale_bar_inside);
+  EXPECT_GT(bar.x0, 0.5 * (L.plot_x0 + L.plot_x1));  // right half
+  EXPECT_LT(bar.y1, 0.5 * (L.plot_y0 + L.plot_y1));  // top half
+}
+
+TEST(FieldMap, ScaleBarGoesBelowTheMapWhenEveryCornerIsTaken) {
+  const ScalarField2D f = TankField(1, 0.5);
+  SliceScene s = TankScene(1, 0.5);
+  s.bodies = {Auv("a", 0.15, 0.06, 0.3, 0.1), Auv("b", 0.85, 0.06, 0.3, 0.1),
+              Auv("c", 0.15, 0.44, 0.3, 0.1), Auv("d", 0.85, 0.44, 0.3, 0.1)};
+  FieldMapOptions o;
+  o.width = 700;
+  o.isolines = false;
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, s, o);
+  const auto bar = ScaleBarPixels(f, s, o);
+  ASSERT_GT(bar.count, 100);
+  EXPECT_FALSE(L.scale_bar_inside);
+  EXPECT_GT(bar.y0, L.plot_y1);      // below the map
+  EXPECT_LT(bar.y1, L.height - 1);  // and inside the picture
+}
+
+TEST(FieldMap, EmitterAndReceiverMarkersDifferInShapeAndColourWithALegend) {
+  // An emitter "+" and a receiver "+" on a uniform field (a big picture: 8 px markers). Inside
+  // the marker, off the glyph, the colours differ; along the diagonal the receiver's square
+  // is still filled at 0.85 r while the emitter's disc (with its 1.5 px rim) has ended at r.
+  const ScalarField2D f = Field(40, 20, [](double, double) { return 1.0; });
+  FieldMapOptions o = Plain();
+  o.width = 1600;
+  o.height = 800;
+  o.quantity = Quantity::kFieldMagnitude;
+  o.scale = ScaleKind::kLinear;
+  o.vmin = 0;
+  o.vmax = 2;
+  o.legend = true;
+  SliceScene s = Tank();
+  s.electrodes = {{{0.3, 0.25}, +1, "", ElectrodeRole::kEmitter},
+                  {{0.7, 0.25}, +1, "", ElectrodeRole::kReceiver}};
+  const Image img = RenderFieldMap(SharedRenderer(), f, s, o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, s, o);
+  const Vec2 e = L.ToPixel(0.3, 0.25), r = L.ToPixel(0.7, 0.25);
+  const double rad = std::max(5.0, L.font_px * 0.5);
+  ASSERT_GE(rad, 8.0);
+  auto at = [&](Vec2 p, double d) {
+    return img.At(static_cast<int>(std::floor(p.x + d)), static_cast<int>(std::floor(p.y + d)));
+  };
+  const Rgba8 field = MapColor(ColormapKind::kViridis, 0.5);
+  const Rgba8 emitter = at(e, 0.6 * rad), receiver = at(r, 0.6 * rad);
+  EXPECT_GT(ChannelDiff(emitter, receiver), 100);
+  EXPECT_GT(ChannelDiff(emitter, field), 60);
+  EXPECT_GT(ChannelDiff(receiver, field), 60);
+  EXPECT_LE(ChannelDiff(at(r, 0.85 * rad), receiver), 20);  // square: filled towards its corner
+  EXPECT_LE(ChannelDiff(at(e, 1.0 * rad), field), 20);      // disc: already outside
+  // The legend below the map shows both markers.
+  ASSERT_TRUE(L.legend.has_value());
+  EXPECT_GT(L.legend->y0, L.plot_y1);
+  auto near = [](Rgba8 want) { return [want](Rgba8 c) { return ChannelDiff(c, want) <= 12; }; };
+  const int below = static_cast<int>(L.plot_y1) + 2;
+  EXPECT_GT(FindPixels(img, near(emitter), 0, below).count, 20);
+  EXPECT_GT(FindPixels(img, near(receiver), 0, below).count, 20);
+}
+
+// ---- Colour ranges ----
+
+TEST(FieldMap, CommonScaleGivesEqualColoursForEqualValuesAcrossMaps) {
+  // |E| maps: A is 0.2 | 0.8 (left | right half), B is 0.8 | 3.0. On one common linear scale
+  // 0.8 V/m has one colour in both; fitted separately it has two.
+  const ScalarField2D a = Field(40, 20, [](double u, double) { return u < 0.5 ? 0.2 : 0.8; });
+  const ScalarField2D b = Field(40, 20, [](double u, double) { return u < 0.5 ? 0.8 : 3.0; });
+  FieldMapOptions o = Plain();
+  o.quantity = Quantity::kFieldMagnitude;
+  o.scale = ScaleKind::kLinear;
+  CommonRangeOptions range;
+  range.scale = ScaleKind::kLinear;
+  range.percentile = 100;
+  o.color_scale = CommonMapColorScale({&a, &b}, Quantity::kFieldMagnitude, range);
+  EXPECT_DOUBLE_EQ(o.color_scale->vmin(), 0.0);
+  EXPECT_DOUBLE_EQ(o.color_scale->vmax(), 3.0);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), a, Tank(), o);
+  const int y = static_cast<int>(0.5 * (L.plot_y0 + L.plot_y1));
+  const int right = static_cast<int>(L.ToPixel(0.75, 0).x), left = static_cast<int>(L.ToPixel(0.25, 0).x);
+  const Image ia = RenderFieldMap(SharedRenderer(), a, Tank(), o);
+  const Image ib = RenderFieldMap(SharedRenderer(), b, Tank(), o);
+  const Rgba8 want = MapColor(ColormapKind::kViridis, 0.8 / 3.0);
+  EXPECT_LE(ChannelDiff(ia.At(right, y), want), kColorTol);
+  EXPECT_LE(ChannelDiff(ib.At(left, y), want), kColorTol);
+  o.color_scale.reset();
+  const Image fa = RenderFieldMap(SharedRenderer(), a, Tank(), o);
+  const Image fb = RenderFieldMap(SharedRenderer(), b, Tank(), o);
+  EXPECT_GT(ChannelDiff(fa.At(right, y), fb.At(left, y)), 40);
+}
+
+TEST(FieldMap, ColourBarShowsAnArrowWhereDataExceedTheRange) {
+  // A linear 0..1 scale over data up to 2: the top of the bar is an arrow (white at its
+  // corners), the bottom is square (coloured at its corners).
+  const ScalarField2D f = Field(40, 20, [](double u, double) { return 2 * u; });
+  FieldMapOptions o = Plain();
+  o.quantity = Quantity::kFieldMagnitude;
+  o.scale = ScaleKind::kLinear;
+  o.vmin = 0;
+  o.vmax = 1;
+  const Image over = RenderFieldMap(SharedRenderer(), f, Tank(), o);
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o);
+  const int x = static_cast<int>(L.bar_x0) + 2;
+  const Rgba8 white{255, 255, 255, 255};
+  EXPECT_LE(ChannelDiff(over.At(x, static_cast<int>(L.bar_y0) + 2), white), 10);
+  EXPECT_GT(ChannelDiff(over.At(x, static_cast<int>(L.bar_y1) - 3), white), 100);
+  o.vmax = 2;  // all data inside: no arrow
+  const Image inside = RenderFieldMap(SharedRenderer(), f, Tank(), o);
+  EXPECT_GT(ChannelDiff(inside.At(x, static_cast<int>(L.bar_y0) + 2), white), 100);
+}
+
+// ---- What the map shows: title, caption, unit current ----
+
+TEST(FieldMap, DefaultTitleNamesQuantityUnitAndTime) {
+  FieldMapOptions o;
+  o.quantity = Quantity::kFieldMagnitude;
+  EXPECT_EQ(DefaultFieldMapTitle(Tank(), o), "test_tank — field magnitude |E| [V/m], t = 0.500 s");
+}
+
+// Rows of text above the plot (over its width, clear of the tick labels at its top corners):
+// runs of rows holding dark pixels.
+int TextLinesAbove(const Image& img, const FieldMapLayout& L) {
+  int lines = 0;
+  bool in = false;
+  for (int y = 0; y < L.plot_y0 - L.font_px; ++y) {
+    bool ink = false;
+    for (int x = static_cast<int>(L.plot_x0) + 1; x < L.plot_x1 - 1 && !ink; ++x) {
+      ink = ChannelDiff(img.At(x, y), {255, 255, 255, 255}) > 60;
+    }
+    lines += ink && !in;
+    in = ink;
+  }
+  return lines;
+}
+
+TEST(FieldMap, CaptionAndUnitCurrentNoteAreLinesUnderTheTitle) {
+  const ScalarField2D f = TankField(1, 0.5);
+  FieldMapOptions o;
+  o.width = 700;
+  o.subtitle = "slice z = 0.150 m";
+  const FieldMapLayout L0 = ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o);
+  EXPECT_EQ(TextLinesAbove(RenderFieldMap(SharedRenderer(), f, Tank(), o), L0), 2);
+  o.caption = "drive: D1 at 10 mA";
+  o.unit_current = true;
+  const FieldMapLayout L = ComputeFieldMapLayout(SharedRenderer(), f, Tank(), o);
+  const Image img = RenderFieldMap(SharedRenderer(), f, Tank(), o);
+  EXPECT_EQ(TextLinesAbove(img, L), 4);
+  EXPECT_GT(L.height, L0.height);  // the picture grows by the two lines, the map does not shrink
+  EXPECT_EQ(L.plot_x1 - L.plot_x0, L0.plot_x1 - L0.plot_x0);
 }
 
 }  // namespace

@@ -67,7 +67,10 @@ Scene3D Setup() {
   ball.p_W = {0.87, 0.11, 0.16};
   ball.radius = 0.06;
   s.bodies = {d1, d2, rock, ball};
+  // D1 emits through its end electrodes and senses with a receiver pair between them.
   s.electrodes = {{{0.27, 0.25, 0.15}, +1, "D1"}, {{0.43, 0.25, 0.15}, -1, "D1"},
+                  {{0.32, 0.25, 0.15}, +1, "D1", ElectrodeRole::kReceiver},
+                  {{0.38, 0.25, 0.15}, -1, "D1", ElectrodeRole::kReceiver},
                   {{0.7, 0.31, 0.15}, +1, "D2"}, {{0.7, 0.19, 0.15}, -1, "D2"}};
   return s;
 }
@@ -82,8 +85,7 @@ int main(int argc, char** argv) {
   const Scene3D scene = Setup();
 
   FieldMapOptions o;
-  o.width = 740;
-  o.height = 420;
+  o.width = 740;  // height automatic: as tall as the map needs
   o.arrows = true;
   o.subtitle = "slice z = 0.150 m, two dipoles (I = 10 mA, σ = 0.05 S/m)";
   const SliceScene slice = MakeSliceScene(scene, SliceAxis::kZ, 0.15, 0.02);
@@ -116,6 +118,7 @@ int main(int argc, char** argv) {
   }
   TimeSeriesPlotOptions t;
   t.frame = {900, 520, "x of four devices (logistic map, α = 3.1 … 3.7)", "one lane per device"};
+  t.unit = "map units";
   WritePng(dir + "/time_series.png",
            RenderTimeSeriesPlot(r, series, {{0.25, "D2 on"}, {0.5, "D3 on"}, {0.75, "D4 on"}, {1.2, "mirror on"}}, t),
            MakePngMetadata("examples", 2.0, "x"), small);

@@ -1,7 +1,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "common/error.h"
 #include "render/bifurcation_plot.h"
@@ -160,6 +162,133 @@ TEST(LinePlot, RisingSeriesRisesAndLegendShowsItsColour) {
   const auto leftmost = FindPixels(img, Is(kBlue), line.x0, line.y0 + 60, line.x0 + 4);
   const auto rightmost = FindPixels(img, Is(kBlue), line.x1 - 4, line.y0, line.x1 + 1);
   EXPECT_GT(leftmost.cy, rightmost.cy + 100);
+}
+
+
+// ---- Dense signals: min/max envelope per pixel column ----
+
+// Pixels of the lane's colour in column x (rows y0..y1).
+std::pair<int, int> ColouredSpan(const Image& img, int x, Rgba8 colour) {
+  int lo = 1 << 30, hi = -1;
+  for (int y = 0; y < img.height; ++y) {
+    if (ChannelDiff(img.At(x, y), colour) <= 12) {
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+  }
+  return {lo, hi};
+}
+
+TEST(TimeSeriesPlot, DenseSignalIsDrawnAsItsMinMaxEnvelope) {
+  // 40000 samples of a fast oscillation whose amplitude grows linearly from 0.2 to 1 over
+  // 10 s, in ~500 pixel columns: every column is filled from its samples' min to max, so the
+  // band's height at t is 2 A(t) in the lane's y scale. Two spikes (+3 then -3) at t = 7 s
+  // pin the scale and must show too.
+  TimeSeries s{"D1", {}, {}};
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const double t = 10.0 * i / (n - 1);
+    s.t.push_back(t);
+    s.y.push_back((0.2 + 0.08 * t) * std::sin(2.3 * i));
+  }
+  s.y[28000] = 3;
+  s.y[28001] = -3;
+  TimeSeriesPlotOptions o;
+  o.frame.width = 600;
+  o.frame.height = 300;
+  o.markers = false;
+  const Image img = RenderTimeSeriesPlot(SharedRenderer(), {s}, {}, o);
+  const auto all = FindPixels(img, Is(kBlue), 60);  // right of the lane label
+  ASSERT_GT(all.count, 1000);
+  // The spikes span the lane's full data range [-3, 3] (padded 5 %: 3.3 each side).
+  const double px_per_unit = (all.y1 - all.y0 + 1) / 6.0;
+  const double mid = 0.5 * (all.y0 + all.y1);
+  for (double frac : {0.25, 0.5, 0.9}) {
+    const int x = static_cast<int>(all.x0 + frac * (all.x1 - all.x0));
+    const double t = 10.0 * (x - all.x0 + 0.5) / (all.x1 - all.x0 + 1);
+    const auto [lo, hi] = ColouredSpan(img, x, kBlue);
+    // The band reaches +-A(t) (within 2 px: column width, line width, anti-aliasing) ...
+    constexpr double kBandTol = 2.5;
+    EXPECT_NEAR(mid - lo, (0.2 + 0.08 * t) * px_per_unit, kBandTol) << "t = " << t;
+    EXPECT_NEAR(hi - mid, (0.2 + 0.08 * t) * px_per_unit, kBandTol) << "t = " << t;
+    // ... and is filled in between.
+    int filled = 0;
+    for (int y = lo; y <= hi; ++y) filled += ChannelDiff(img.At(x, y), kBlue) <= 12;
+    EXPECT_GE(filled, (hi - lo + 1) * 0.95) << "t = " << t;
+  }
+}
+
+TEST(TimeSeriesPlot, SparseSignalStaysALineInAutoMode) {
+  // 100 samples of a slow sine in ~500 columns: a thin line, not a band.
+  TimeSeries s = Ramp("D1", 10);
+  s.t.resize(100);
+  s.y.resize(100);
+  TimeSeriesPlotOptions o;
+  o.frame.width = 600;
+  o.frame.height = 300;
+  o.markers = false;
+  const Image img = RenderTimeSeriesPlot(SharedRenderer(), {s}, {}, o);
+  const auto all = FindPixels(img, Is(kBlue), 60);
+  // Near the sine's crest the line is horizontal: only a few coloured pixels in the column.
+  const int x = static_cast<int>(all.x0 + (all.x1 - all.x0) * (std::numbers::pi / 2 / 0.1) / 99.0);
+  const auto [lo, hi] = ColouredSpan(img, x, kBlue);
+  EXPECT_LE(hi - lo, 6);
+  o.envelope = EnvelopeMode::kOn;  // forced envelope of the same sparse signal: still thin there
+  const Image env = RenderTimeSeriesPlot(SharedRenderer(), {s}, {}, o);
+  EXPECT_LE(ColouredSpan(env, x, kBlue).second - ColouredSpan(env, x, kBlue).first, 6);
+}
+
+// ---- Extreme values: no abort, the values are drawn ----
+
+TEST(Plots, ValuesNearTheLargestDoubleAreDrawn) {
+  // y spans [-1.7e308, 1.7e308]: hi - lo overflows a double. Every plot draws it.
+  constexpr double kBig = 1.7e308;
+  TimeSeries s{"D1", {0, 1, 2, 3, 4}, {-1e308, 1e308, -kBig, kBig, 5e-324}};
+  TimeSeriesPlotOptions to;
+  to.frame.width = 500;
+  to.frame.height = 300;
+  const Image lanes = RenderTimeSeriesPlot(SharedRenderer(), {s}, {}, to);
+  const auto line = FindPixels(lanes, Is(kBlue), 60);
+  ASSERT_GT(line.count, 100);
+  EXPECT_GT(line.y1 - line.y0, 150);  // from the lane's top to its bottom
+  LinePlotOptions lo;
+  lo.frame.width = 500;
+  lo.frame.height = 300;
+  const Image curve = RenderLinePlot(SharedRenderer(), {{"a", s.t, s.y}}, {}, lo);
+  EXPECT_GT(FindPixels(curve, Is(kBlue), 60).count, 100);
+  // Extreme times and a single instant.
+  TimeSeries t{"D2", {-kBig, kBig}, {1, 2}};
+  EXPECT_GT(FindPixels(RenderTimeSeriesPlot(SharedRenderer(), {t}, {}, to), Is(kBlue), 60).count, 50);
+  TimeSeries one{"D3", {1e308, 1e308}, {kBig, kBig}};
+  EXPECT_NO_THROW(RenderTimeSeriesPlot(SharedRenderer(), {one}, {}, to));
+  BifurcationPlotOptions bo;
+  bo.frame.width = 400;
+  bo.frame.height = 300;
+  EXPECT_NO_THROW(RenderBifurcationPlot(SharedRenderer(), {-kBig, 0, kBig}, {kBig, 0, -kBig}, bo));
+}
+
+// ---- Axis labels stay inside the picture ----
+
+TEST(LinePlot, YLabelIsWhollyInsideThePictureWithWideTickLabels) {
+  // Impedance around 123456.7 Ohm in 0.01 steps: tick labels like "1.2345672×10⁵" are wide.
+  LineSeries s{"dipole 1", {}, {}};
+  for (int i = 0; i <= 100; ++i) {
+    s.x.push_back(i * 0.01);
+    s.y.push_back(123456.7 + 0.001 * i);
+  }
+  LinePlotOptions o = ImpedancePlotOptions();
+  o.frame.width = 500;
+  o.frame.height = 360;
+  const Image img = RenderLinePlot(SharedRenderer(), {s}, {}, o);
+  auto dark = [](Rgba8 c) { return c.r < 110 && c.g < 110 && c.b < 110; };
+  const auto ink = FindPixels(img, dark, 0, 40, 200, img.height - 60);
+  ASSERT_GT(ink.count, 100);
+  EXPECT_GE(ink.x0, 2);  // nothing touches the left edge
+  // The leftmost band holds the rotated label: its length is the label's measured width.
+  const int label_px = 12;  // Style at 500 x 360: max(12, 17 * 360 / 768)
+  const auto label = FindPixels(img, dark, ink.x0, 0, ink.x0 + 15, img.height);
+  const double want = SharedRenderer().font().Measure(o.y_label, label_px).width;
+  EXPECT_NEAR(label.y1 - label.y0 + 1, want, 3.0);
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +15,7 @@
 #include <vector>
 
 #include "common/error.h"
+#include "render/png_io.h"
 #include "tests/tools/command_harness.h"
 
 namespace shoal::tools {
@@ -183,6 +187,51 @@ TEST(OrbitCommand, DivergenceIsANumericalErrorAndKeepsTheFiniteSteps) {
   EXPECT_EQ(text.find("nan"), std::string::npos);
   EXPECT_EQ(text.find("inf"), std::string::npos);
   EXPECT_THAT(text, HasSubstr("0,0,0.90000000000000002"));
+}
+
+// Vertical extent [px] of the pixels near `colour` in column x (-1 when none).
+int SpanInColumn(const render::Image& img, int x, render::Rgba8 colour) {
+  int lo = 1 << 30, hi = -1;
+  for (int y = 0; y < img.height; ++y) {
+    const render::Rgba8 c = img.At(x, y);
+    if (std::abs(c.r - colour.r) <= 12 && std::abs(c.g - colour.g) <= 12 && std::abs(c.b - colour.b) <= 12) {
+      lo = std::min(lo, y);
+      hi = std::max(hi, y);
+    }
+  }
+  return hi < 0 ? -1 : hi - lo + 1;
+}
+
+TEST(OrbitCommand, PngDrawsEachDeviceInItsLaneAndTheTwoCycleAsABand) {
+  // Two uncoupled devices at alpha = 3.1: device 0 starts on the 2-cycle (x0 = its low value),
+  // device 1 at 0.1 and settles on it. 3000 steps in ~900 pixel columns: each lane is drawn as
+  // its min/max envelope, so the settled 2-cycle is a band of equal height in both lanes
+  // (shared scale), device 0 above device 1, and only the PNG is written.
+  const double d = std::sqrt((kAlpha + 1) * (kAlpha - 3));
+  const double lo = (kAlpha + 1 - d) / (2 * kAlpha) - (kAlpha - 1) / kAlpha;
+  const std::string dir = TempDir("orbit_png");
+  ASSERT_EQ(RunCommand({"orbit", "--m", "2", "--x0", fmt::format("{:.17g},0.1", lo), "--steps",
+                        "3000", "--png", dir + "/o.png", "--png-width", "1000", "--png-height",
+                        "500"}),
+            0);
+  EXPECT_FALSE(std::ifstream(dir + "/o.csv").good());
+  const render::DecodedPng png = render::ReadPng(dir + "/o.png");
+  ASSERT_EQ(png.image.width, 1000);
+  ASSERT_EQ(png.image.height, 500);
+  const render::Rgba8 blue{0x00, 0x72, 0xB2, 255}, vermillion{0xD5, 0x5E, 0x00, 255};
+  const int right = 900;  // a column near the end of the time axis: both devices settled
+  const int band0 = SpanInColumn(png.image, right, blue), band1 = SpanInColumn(png.image, right, vermillion);
+  ASSERT_GT(band0, 20);
+  constexpr int kBandTol = 2;  // px: envelope edges and anti-aliasing
+  EXPECT_NEAR(band0, band1, kBandTol);
+  EXPECT_NEAR(SpanInColumn(png.image, 150, blue), band0, kBandTol);  // on the cycle from step 0
+}
+
+TEST(OrbitCommand, NeedsACsvOrAPngToWrite) {
+  EXPECT_THAT(InputErrorOf({"orbit", "--steps", "10"}),
+              HasSubstr("give -o/--output (CSV file) and/or --png (PNG file)"));
+  EXPECT_THAT(InputErrorOf({"orbit", "--png", TempDir("orbit_png2") + "/o.png", "--png-width", "10"}),
+              HasSubstr("--png-width x --png-height: plot size 10x768 px"));
 }
 
 // ----------------------------------------------------------------------------------------
