@@ -17,9 +17,9 @@ enum class EnvelopeMode {
   /// The envelope when a series has fewer than 3 pixel columns per sample in view (where a
   /// line's zig-zags would lie closer than its width); a line otherwise.
   kAuto,
-  /// The envelope: in every pixel column, the band from the smallest to the largest value the
-  /// signal (samples joined by straight lines) takes there; with many samples per column,
-  /// their min and max. No extreme is lost and oscillations show as filled bands.
+  /// The envelope: in every pixel column (or bin of columns as wide as the sample spacing),
+  /// the band from the smallest to the largest sample there and the sample before. No extreme
+  /// is lost and oscillations show as filled bands.
   kOn,
   kOff,  ///< a line through the samples (beyond 4 per pixel column: each column's min and max)
 };

@@ -233,7 +233,8 @@ int RunPlot(const PlotOptions& o) {
   render::Renderer renderer;
   render::Image image;
   const std::string title =
-      o.title.empty() ? o.quantity + " of " + std::to_string(series.size()) + " devices (" + o.input + ")"
+      o.title.empty() ? o.quantity + " of " + std::to_string(series.size()) +
+                            (series.size() == 1 ? " device (" : " devices (") + o.input + ")"
                       : o.title;
   if (o.quantity == "impedance") {
     std::vector<render::LineSeries> lines;

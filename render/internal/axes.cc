@@ -303,44 +303,56 @@ bool UseEnvelope(EnvelopeMode mode, size_t samples, const Frame& f) {
 void DrawSeriesEnvelope(Canvas& c, const Frame& f, const std::vector<double>& x,
                         const std::vector<double>& y, double w, Color color) {
   const size_t n = std::min(x.size(), y.size());
-  const double px0 = std::floor(f.x0);
-  const long cols = std::max(1L, static_cast<long>(std::ceil(f.x1) - px0));
-  // Per pixel column [px0 + k, px0 + k + 1): the smallest and largest pixel row the signal
-  // (samples joined by straight lines, broken at non-finite samples) reaches in it.
-  std::vector<double> top(static_cast<size_t>(cols), std::numeric_limits<double>::infinity());
-  std::vector<double> bot(static_cast<size_t>(cols), -std::numeric_limits<double>::infinity());
-  auto add = [&](double px, double py) {
-    const long k = std::clamp(static_cast<long>(std::floor(px - px0)), 0L, cols - 1);
-    top[static_cast<size_t>(k)] = std::min(top[static_cast<size_t>(k)], py);
-    bot[static_cast<size_t>(k)] = std::max(bot[static_cast<size_t>(k)], py);
-  };
   auto in_view = [&](size_t i) {
     return std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] >= f.xlo && x[i] <= f.xhi;
   };
+  const size_t samples = SamplesInView(f, x, y);
+  if (samples == 0) return;
+  // Bins of whole pixel columns, at least as wide as the mean sample spacing, so that with the
+  // sample before it every bin holds >= 2 samples: an oscillation of any period shows as the
+  // band between its extremes.
+  const double px0 = std::floor(f.x0), px1 = std::ceil(f.x1);
+  const double spacing = (f.x1 - f.x0) / static_cast<double>(samples);
+  const double bin = std::max(1.0, std::ceil(spacing));
+  long current = -1;
+  double lo = 0, hi = 0;
+  bool have_prev = false;  // a previous sample in view, no break since
+  Vec2 prev{};
+  auto emit = [&] {
+    if (current < 0) return;
+    const double x0 = px0 + static_cast<double>(current) * bin;
+    const double pad = std::max(0.0, 0.5 * (w - (hi - lo)));  // at least w px tall
+    c.FillRect(x0, lo - pad, std::min(x0 + bin, px1), hi + pad, color);
+  };
   for (size_t i = 0; i < n; ++i) {
-    if (!in_view(i)) continue;
-    const Vec2 a{f.X(x[i]), f.Y(y[i])};
-    add(a.x, a.y);
-    if (i + 1 >= n || !in_view(i + 1)) continue;
-    const Vec2 b{f.X(x[i + 1]), f.Y(y[i + 1])};
-    // The segment a -> b at every column edge it crosses (x increasing or not).
-    const double xa = std::min(a.x, b.x), xb = std::max(a.x, b.x);
-    if (xb - xa <= 0) {
-      add(b.x, b.y);
+    if (!in_view(i)) {
+      emit();
+      current = -1;
+      have_prev = false;
       continue;
     }
-    for (double e = std::floor(xa) + 1; e < xb; e += 1) {
-      const double py = a.y + (b.y - a.y) * (e - a.x) / (b.x - a.x);
-      add(e - 0.5, py);  // the column left of the edge ...
-      add(e + 0.5, py);  // ... and the one right of it
+    const Vec2 p{f.X(x[i]), f.Y(y[i])};
+    const long k = std::max(0L, static_cast<long>(std::floor((p.x - px0) / bin)));
+    if (k != current) {
+      emit();
+      const bool next_bin = have_prev && k == current + 1;
+      // A jump over empty bins is bridged by a line from the previous sample.
+      if (have_prev && !next_bin) c.Line(prev, p, w, color);
+      current = k;
+      lo = hi = p.y;
+      // The band of the next bin starts at the previous sample: continuous between bins.
+      if (next_bin) {
+        lo = std::min(lo, prev.y);
+        hi = std::max(hi, prev.y);
+      }
+    } else {
+      lo = std::min(lo, p.y);
+      hi = std::max(hi, p.y);
     }
+    prev = p;
+    have_prev = true;
   }
-  for (long k = 0; k < cols; ++k) {
-    const double t = top[static_cast<size_t>(k)], b = bot[static_cast<size_t>(k)];
-    if (!(t <= b)) continue;
-    const double pad = std::max(0.0, 0.5 * (w - (b - t)));  // at least w px tall
-    c.FillRect(px0 + static_cast<double>(k), t - pad, px0 + static_cast<double>(k) + 1, b + pad, color);
-  }
+  emit();
 }
 
 bool DrawSeries(Canvas& c, const Frame& f, const std::vector<double>& x,

@@ -111,10 +111,10 @@ bool UseEnvelope(EnvelopeMode mode, size_t samples, const Frame& f);
 void DrawSeriesLine(Canvas& c, const Frame& f, const std::vector<double>& x,
                     const std::vector<double>& y, double w, Color color);
 
-// Draws y(x) as its envelope: in every pixel column the band from the smallest to the largest
-// value the signal takes in it (samples joined by straight lines, so the band is continuous;
-// with many samples per column: their min and max), at least `w` px tall; non-finite values
-// break the band.
+// Draws y(x) as its envelope: in bins of whole pixel columns (1 px, or the mean sample
+// spacing rounded up when samples are sparser), the band from the smallest to the largest of
+// the bin's samples and the sample before it (so the band is continuous and an oscillation
+// fills the band between its extremes), at least `w` px tall; non-finite values break it.
 void DrawSeriesEnvelope(Canvas& c, const Frame& f, const std::vector<double>& x,
                         const std::vector<double>& y, double w, Color color);
 
