@@ -61,6 +61,7 @@ void BM_FieldMapRender(benchmark::State& state) {
   const ScalarField3D f = DipoleField();
   const SliceScene scene = MakeSliceScene(DipoleScene(), SliceAxis::kZ, 0.15, 0.02);
   FieldMapOptions o;
+  o.height = 768;  // the documented 1024 x 768 map (the default height is automatic)
   o.arrows = state.range(0) != 0;
   RenderFieldMap(SharedRenderer(), ExtractSlice(f, SliceAxis::kZ, 0.15), scene, o);  // warm-up
   for (auto _ : state) {
@@ -76,6 +77,7 @@ void BM_FieldMapEndToEnd(benchmark::State& state) {
   const ScalarField3D f = DipoleField();
   const SliceScene scene = MakeSliceScene(DipoleScene(), SliceAxis::kZ, 0.15, 0.02);
   FieldMapOptions o;
+  o.height = 768;  // the documented 1024 x 768 map (the default height is automatic)
   const PngEncodeOptions png{static_cast<int>(state.range(0))};
   size_t bytes = 0;
   for (auto _ : state) {

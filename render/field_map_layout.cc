@@ -4,6 +4,7 @@
 // cover nothing.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/error.h"
 #include "render/field_map.h"
@@ -64,11 +65,35 @@ FieldMapLayout ComputeFieldMapLayout(Renderer& renderer, const ScalarField2D& f,
       o.legend ? internal::LegendRoles(scene) : std::vector<ElectrodeRole>{};
   const Vec2 legend = internal::LegendSize(font, roles, s);
 
+  // The scale bar's box in the first corner of a w x h map (bottom-left, bottom-right,
+  // top-left, top-right; map pixels from its top-left corner) where it touches no body,
+  // electrode marker or label; none when every corner is taken.
+  const double inset = std::round(s.tick_px * 0.6);
+  const double bar_len = internal::ScaleBarLength(wu);
+  auto free_corner = [&](double w, double h, double k) -> std::optional<PixelBox> {
+    FieldMapLayout map = L;
+    map.plot_x0 = 0;
+    map.plot_y0 = 0;
+    map.plot_x1 = w;
+    map.plot_y1 = h;
+    const internal::OverlayShapes shapes = internal::MapOverlayShapes(font, map, scene, s);
+    const Vec2 size = internal::ScaleBarSize(font, bar_len, k, s);
+    const double xs[2] = {inset, w - inset - size.x}, ys[2] = {h - inset - size.y, inset};
+    for (int corner = 0; corner < 4; ++corner) {
+      const PixelBox box{xs[corner % 2], ys[corner / 2], xs[corner % 2] + size.x,
+                         ys[corner / 2] + size.y};
+      if (box.x0 < 0 || box.y0 < 0 || box.x1 > w || box.y1 > h) continue;
+      if (!internal::BoxTouchesOverlay(box, shapes, 2.0)) return box;
+    }
+    return std::nullopt;
+  };
+
   // The map's size depends on the margins, the y-axis and colour-bar label widths on the map's
   // height: iterate until the margins hold what the map's labels need.
   double left = 0, right = 0, bottom = 0, w = 0, h = 0, k = 0;
   double footer = 0;
-  bool footer_legend = false, bar_outside = false;
+  bool footer_legend = false;
+  std::optional<PixelBox> corner;  // the scale bar's free corner (map pixels)
   const std::string ulabel = f.u_label + " [m]", vlabel = f.v_label + " [m]";
   const double xlabel_w = font.Measure(ulabel, s.label_px).width;
   double h_est = max_h - top - x_axis - edge;
@@ -86,29 +111,13 @@ FieldMapLayout ComputeFieldMapLayout(Renderer& renderer, const ScalarField2D& f,
     k = std::min(aw / wu, ah / hv);  // px per metre
     w = std::floor(wu * k);
     h = std::floor(hv * k);
-    // Footer: needed when the legend does not fit right of the centred x label, or (decided
-    // below) when the scale bar finds no free corner.
+    // Footer: needed when the legend does not fit right of the centred x label, or when the
+    // scale bar finds no free corner.
     footer_legend = !roles.empty() && (!o.axes || legend.x > 0.5 * (w - xlabel_w) - s.tick_px);
     double need = footer_legend ? legend.y + 4 : 0.0;
     if (o.scale_bar) {
-      FieldMapLayout probe = L;
-      probe.plot_x0 = 0;
-      probe.plot_y0 = 0;
-      probe.plot_x1 = w;
-      probe.plot_y1 = h;
-      const internal::OverlayShapes shapes = internal::MapOverlayShapes(font, probe, scene, s);
-      const double len = internal::ScaleBarLength(wu);
-      const Vec2 size = internal::ScaleBarSize(font, len, k, s);
-      bar_outside = true;
-      const double inset = std::round(s.tick_px * 0.6);
-      const double xs[2] = {inset, w - inset - size.x}, ys[2] = {h - inset - size.y, inset};
-      for (int corner = 0; corner < 4 && bar_outside; ++corner) {
-        const PixelBox box{xs[corner % 2], ys[corner / 2], xs[corner % 2] + size.x,
-                           ys[corner / 2] + size.y};
-        if (box.x0 < 0 || box.y0 < 0 || box.x1 > w || box.y1 > h) continue;
-        if (!internal::BoxTouchesOverlay(box, shapes, 2.0)) bar_outside = false;
-      }
-      if (bar_outside) need = std::max(need, size.y + 4);
+      corner = free_corner(w, h, k);
+      if (!corner) need = std::max(need, internal::ScaleBarSize(font, bar_len, k, s).y + 4);
     }
     const double new_h = h;
     if (need == footer && std::fabs(new_h - h_est) < 0.5) break;
@@ -139,35 +148,25 @@ FieldMapLayout ComputeFieldMapLayout(Renderer& renderer, const ScalarField2D& f,
   L.bar_y0 = L.plot_y0;
   L.bar_y1 = L.plot_y1;
 
-  // The scale bar: the first free corner (bottom-left, bottom-right, top-left, top-right),
-  // else in the footer at the left.
+  // The scale bar: in its free corner, else in the footer at the left.
   const double below_axis = L.plot_y1 + std::max(x_axis, notes);
   if (o.scale_bar) {
-    L.scale_bar_length = internal::ScaleBarLength(wu);
-    const Vec2 size = internal::ScaleBarSize(font, L.scale_bar_length, k, s);
-    const internal::OverlayShapes shapes = internal::MapOverlayShapes(font, L, scene, s);
-    const double inset = std::round(s.tick_px * 0.6);
-    const double xs[2] = {L.plot_x0 + inset, L.plot_x1 - inset - size.x};
-    const double ys[2] = {L.plot_y1 - inset - size.y, L.plot_y0 + inset};
-    for (int corner = 0; corner < 4 && !L.scale_bar; ++corner) {
-      const PixelBox box{xs[corner % 2], ys[corner / 2], xs[corner % 2] + size.x,
-                         ys[corner / 2] + size.y};
-      if (box.x0 < L.plot_x0 || box.y0 < L.plot_y0 || box.x1 > L.plot_x1 || box.y1 > L.plot_y1) {
-        continue;
-      }
-      if (!internal::BoxTouchesOverlay(box, shapes, 2.0)) {
-        L.scale_bar = box;
-        L.scale_bar_inside = true;
-      }
-    }
-    if (!L.scale_bar) {
+    L.scale_bar_length = bar_len;
+    const Vec2 size = internal::ScaleBarSize(font, bar_len, k, s);
+    if (corner) {
+      L.scale_bar = PixelBox{L.plot_x0 + corner->x0, L.plot_y0 + corner->y0, L.plot_x0 + corner->x1,
+                             L.plot_y0 + corner->y1};
+      L.scale_bar_inside = true;
+    } else {
       L.scale_bar = PixelBox{L.plot_x0, below_axis + 2, L.plot_x0 + size.x, below_axis + 2 + size.y};
     }
   }
   if (!roles.empty()) {
     double y0;
     if (footer_legend) {
-      y0 = below_axis + 2 + (L.scale_bar && !L.scale_bar_inside ? 0.5 * (L.scale_bar->y1 - L.scale_bar->y0 - legend.y) : 0.0);
+      // Beside an outside scale bar: centred on its height.
+      const bool bar_below = L.scale_bar && !L.scale_bar_inside;
+      y0 = below_axis + 2 + (bar_below ? 0.5 * (L.scale_bar->y1 - L.scale_bar->y0 - legend.y) : 0.0);
     } else {
       // On the x label's row: the label's top is tick_len + 1.5 tick_px + 6 below the plot.
       const TextExtent m = font.LineMetrics(s.label_px);
