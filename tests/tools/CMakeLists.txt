@@ -1,9 +1,10 @@
-# Tests of the `shoal` subcommands (run, check, orbit, bifurcation, paper, render) and of the
-# paper-claims table, driving the commands in-process through the shoal_tools library.
+# Tests of the `shoal` subcommands (run, check, orbit, bifurcation, plot, paper, render) and of
+# the paper-claims table, driving the commands in-process through the shoal_tools library.
 shoal_add_test(shoal_tools_tests
   SOURCES
     paper_claims_test.cc
     cmd_orbit_bifurcation_test.cc
+    cmd_plot_test.cc
     cmd_render_test.cc
     cmd_run_test.cc
     command_harness.cc
