@@ -734,6 +734,15 @@ void ReadOutput(TomlTable& top, SceneSpec& scene) {
     }
     f.width = static_cast<int>(m.Integer("width", f.width, 64, 8192));
     f.isolines = m.Bool("isolines", f.isolines);
+    // An explicit colour range: both ends or neither ("auto": one range fitted over the run's
+    // maps of the same quantity).
+    const Range any{-1e30, 1e30};
+    f.vmin = m.NumberOrAuto("vmin", std::nullopt, any, "(quantity unit)");
+    f.vmax = m.NumberOrAuto("vmax", std::nullopt, any, "(quantity unit)");
+    if (f.vmin.has_value() != f.vmax.has_value()) {
+      throw m.Error(f.vmin ? "vmin" : "vmax", "give both vmin and vmax, or neither");
+    }
+    if (f.vmin && !(*f.vmin < *f.vmax)) throw m.Error("vmax", "must be greater than vmin");
     m.RejectUnknownKeys();
     o.field_maps.push_back(f);
   }

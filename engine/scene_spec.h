@@ -500,6 +500,9 @@ struct FieldMapSpec {
   double slice_position = 0.0;
   int width = 800;    ///< [px] [64, 8192]; height follows the aspect ratio
   bool isolines = true;
+  /// Colour range [quantity unit]; nullopt ("auto"): one range fitted over the run's maps of
+  /// the same quantity and drive (render/color_range.h). Both or neither, vmin < vmax.
+  std::optional<double> vmin, vmax;
   KeyLocations loc;
   bool operator==(const FieldMapSpec&) const = default;
 };

@@ -231,6 +231,7 @@ void WriteOutput(std::ostream& o, const SceneSpec& scene) {
       o << "slice_axis = " << Str(std::string(1, f.slice_axis))
         << "\nslice_position = " << Num(f.slice_position) << "\n";
     o << "width = " << f.width << "\nisolines = " << Bool(f.isolines) << "\n";
+    if (f.vmin) o << "vmin = " << Num(*f.vmin) << "\nvmax = " << Num(*f.vmax) << "\n";
   }
   for (const PlotSpec& p : out.plots) {
     o << "\n[[output.plot]]\n";

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,7 @@
 #include "engine/run_observer.h"
 #include "engine/run_output.h"
 #include "engine/simulation.h"
+#include "render/color_range.h"
 #include "render/field_map.h"
 #include "render/renderer.h"
 #include "render/scalar_field.h"
@@ -56,11 +58,15 @@ render::Quantity ToRenderQuantity(engine::FieldQuantity q) {
                                                        : render::Quantity::kCurrentDensity;
 }
 
-// One picture to draw after the run: a copy of what it shows.
+// One picture to draw after the run: a copy of what it shows, and the maps it shares a colour
+// range with (same quantity, same device's unit drive or the superposed drive, same drive
+// kind).
 struct PendingMap {
   std::string file;
   FrameSlice slice;
   render::FieldMapOptions options;
+  std::string range_group;
+  bool explicit_range = false;  // the field_map gave vmin / vmax
 };
 
 // Watches the run: saves each snapshot's fields into the folder, keeps what the maps need, and
@@ -148,10 +154,22 @@ class RunWatcher : public engine::RunObserver {
     m.slice = SliceFrame(CaptureFrame(scene_, chosen, rq), axis, coordinate);
     if (spec) {
       m.options.width = spec->width;
-      m.options.height = std::max(150, static_cast<int>(spec->width * 0.75));
       m.options.isolines = spec->isolines;
+      if (spec->vmin && spec->vmax) {
+        m.options.vmin = *spec->vmin;
+        m.options.vmax = *spec->vmax;
+        m.explicit_range = true;
+      }
     }
     m.options.quantity = rq;
+    const bool unit = spec && !spec->device.empty();
+    m.options.unit_current = unit;
+    if (chosen.full_scale_drive && !unit) {
+      m.options.caption = "all emitters silent at this instant: each shown at its full-scale "
+                          "DAC drive";
+    }
+    m.range_group = std::string(render::ToString(rq)) + "|" + (unit ? spec->device : "") + "|" +
+                    (chosen.full_scale_drive && !unit ? "full-scale" : "drive");
     // The name says what is shown, in full (no length cut): reason, time, quantity, device,
     // slice; a repeat gets a counter.
     std::string name = spec ? "field_t" : "field_" + s.reason + "_t";
@@ -231,6 +249,9 @@ void WritePlots(const engine::SceneSpec& scene, const engine::RunResult& r,
       render::TimeSeriesPlotOptions o;
       o.frame.title = p.name;
       o.quantity = std::string(engine::ToString(p.quantity));
+      o.unit = p.quantity == engine::TraceQuantity::kImpedance ? "Ohm"
+               : p.quantity == engine::TraceQuantity::kRatio   ? ""
+                                                               : "map units";
       const render::Image img = render::RenderTimeSeriesPlot(renderer, series, events, o);
       render::WritePng(dir / file, img,
                        render::MakePngMetadata(scene.source, scene.simulation.duration, o.quantity));
@@ -241,10 +262,26 @@ void WritePlots(const engine::SceneSpec& scene, const engine::RunResult& r,
   }
 }
 
-// The field maps kept during the run.
+// The field maps kept during the run, each group of maps on one colour range (unless the scene
+// gave the map its own vmin / vmax).
 void WriteMaps(const engine::SceneSpec& scene, std::vector<PendingMap>& maps,
                const std::filesystem::path& dir, render::Renderer& renderer,
                engine::SummaryNotes* notes) {
+  std::map<std::string, std::vector<PendingMap*>> groups;
+  for (PendingMap& m : maps) {
+    if (!m.explicit_range) groups[m.range_group].push_back(&m);
+  }
+  for (auto& [key, members] : groups) {
+    std::vector<const render::ScalarField2D*> fields;
+    for (const PendingMap* m : members) fields.push_back(&m->slice.field);
+    try {
+      const render::ColorScale common =
+          render::CommonMapColorScale(fields, members.front()->options.quantity);
+      for (PendingMap* m : members) m->options.color_scale = common;
+    } catch (const std::exception&) {
+      // No finite value to fit (e.g. a zero field): each map falls back to its own range.
+    }
+  }
   for (PendingMap& m : maps) {
     if (g_stop.load()) return;
     try {
